@@ -1,0 +1,128 @@
+"""The `sp7` command line. Each subcommand is a thin layer over a library function.
+
+Exit codes: 0 success, 2 bad input (a message on stderr naming the file, line or field, and
+no output written), 1 an unexpected internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+EXIT_BAD_INPUT = 2
+
+_MCA_EPILOG = """\
+input: a CSV file or a built-in scenario (see `sp7 scenarios`).
+  native format: header t,ax,ay,az,wx,wy,wz; t [s], linear acceleration a [m/s^2] (gravity not
+  included) and angular velocity w [rad/s] of the vehicle in its body frame (x forward, y left,
+  z up). xplane-sp7: the SP7 lab's X-Plane recordings (t_s,ax,ay,az,vroll,vpitch,vyaw; see
+  sp7_drake/motion/xplane.py for the axis mapping). Uneven time stamps are resampled to the
+  MCA rate; steps longer than --max-gap are reported.
+outputs in DIR:
+  reference.csv   t,x,y,z,roll,pitch,yaw,vx,vy,vz,roll_rate,pitch_rate,yaw_rate,tilt_roll,
+                  tilt_pitch: one row per MCA sample; m, rad (Drake RollPitchYaw), m/s, rad/s
+  summary.json    realtime_factor, duration, samples, peak use of each workspace axis [%],
+                  peak tilt rate [deg/s] and acceleration [deg/s^2], input gaps
+  *.png           input vs reference per axis, tilt rate vs threshold, workspace use
+"""
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sp7", description="sp7-drake: simulate and verify the SP7 motion simulator.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    mca = sub.add_parser(
+        "mca", help="run the classical motion cueing algorithm on a vehicle motion",
+        description="Run the classical washout MCA (a Drake Diagram) on a recorded or "
+                    "synthetic vehicle motion and write the platform reference.",
+        epilog=_MCA_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    source = mca.add_mutually_exclusive_group(required=True)
+    source.add_argument("input", nargs="?", type=pathlib.Path, metavar="INPUT.csv",
+                        help="vehicle motion CSV file")
+    source.add_argument("--scenario", metavar="NAME", help="a built-in scenario instead of a file")
+    mca.add_argument("--params", type=pathlib.Path, metavar="FILE",
+                     help="MCA parameter YAML (fields missing from it keep the defaults of "
+                          "diagrams/classical_mca.yaml)")
+    mca.add_argument("--format", choices=("native", "xplane-sp7"), default="native",
+                     help="format of INPUT.csv (default: native)")
+    mca.add_argument("--max-gap", type=float, default=0.1, metavar="S",
+                     help="report time steps longer than S seconds as gaps (default 0.1 s)")
+    mca.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                     help="folder for reference.csv, summary.json and the figures")
+
+    sub.add_parser("scenarios", help="list the built-in scenarios",
+                   description="List the built-in synthetic vehicle motions for `sp7 mca "
+                               "--scenario NAME`, with their duration [s].")
+    return parser
+
+
+def _load_params(path: pathlib.Path | None):
+    from sp7_drake.mca.loading import load_mca_params
+    from sp7_drake.mca.params import ClassicalMcaParams
+
+    return load_mca_params(path) if path is not None else ClassicalMcaParams()
+
+
+def _motion(args, fs: float):
+    from sp7_drake.motion.readers import read_motion
+    from sp7_drake.motion.scenarios import make_scenario
+    from sp7_drake.motion.signal import resample
+
+    if args.scenario is not None:
+        return make_scenario(args.scenario, fs)
+    return resample(read_motion(args.input, args.format), fs, max_gap_s=args.max_gap)
+
+
+def _run_mca(args) -> int:
+    from sp7_drake.mca.report import write_report
+    from sp7_drake.mca.simulate import simulate_mca
+    from sp7_drake.outputs import staged_output
+
+    params = _load_params(args.params)
+    motion = _motion(args, params.sample_rate_hz)
+    run = simulate_mca(params, motion.values, t0=float(motion.t[0]))
+    gaps = [{"t_start_s": g.t_start, "t_end_s": g.t_end} for g in motion.gaps]
+    with staged_output(args.out) as stage:
+        summary = write_report(stage, params, run, motion.source, {"input_gaps": gaps})
+    use = summary["peak_workspace_use_percent"]
+    print(f"{motion.source}: {summary['samples']} samples, {summary['duration_s']:.1f} s "
+          f"simulated at {summary['realtime_factor']:.0f}x real time")
+    print("peak workspace use [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in use.items()))
+    for gap in gaps:
+        print(f"warning: input gap of {gap['t_end_s'] - gap['t_start_s']:.3f} s at "
+              f"t = {gap['t_start_s']:.3f} s (interpolated linearly)", file=sys.stderr)
+    print(f"wrote {args.out}/reference.csv, summary.json, input_vs_reference.png, tilt.png, "
+          "workspace_use.png")
+    return 0
+
+
+def _run_scenarios(_args) -> int:
+    from sp7_drake.motion.scenarios import list_scenarios
+
+    for info in list_scenarios():
+        print(f"{info.name:14s} {info.duration_s:6.1f} s  {info.description}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of `sp7`; returns the exit code."""
+    from sp7_drake.config import ParameterError
+    from sp7_drake.motion.errors import MotionInputError
+
+    args = _parser().parse_args(argv)
+    handlers = {"mca": _run_mca, "scenarios": _run_scenarios}
+    try:
+        return handlers[args.command](args)
+    except (MotionInputError, ParameterError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as e:
+        # Unknown scenario names and similar user errors raised by the libraries.
+        print(f"error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

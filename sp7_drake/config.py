@@ -1,0 +1,147 @@
+"""Loading typed parameter files: Drake's yaml_load_typed plus errors that name the place.
+
+yaml_load_typed refuses unknown keys but does not say where they are; this module first
+walks the YAML node tree against the dataclass schema so that an unknown or mistyped key is
+reported as ``FILE:LINE: field 'a.b.c' ...``, then lets Drake load the values, then hands
+the result to a validator whose problems are reported with the same field names and lines.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import pathlib
+import typing
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import yaml
+from pydrake.common.yaml import yaml_load_typed
+
+T = TypeVar("T")
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """One thing wrong with a parameter file: the dotted field name and why."""
+
+    field: str
+    reason: str
+
+
+class ParameterError(ValueError):
+    """A parameter file (or object) that cannot be used; lists every problem found."""
+
+    def __init__(self, source: str, problems: list[Problem], lines: dict[str, int] | None = None):
+        self.source = source
+        self.problems = problems
+        self.lines = lines or {}
+        super().__init__(self._message())
+
+    def _message(self) -> str:
+        rows = []
+        for p in self.problems:
+            line = _line_of(p.field, self.lines)
+            where = f"{self.source}:{line}" if line is not None else self.source
+            rows.append(f"{where}: field '{p.field}': {p.reason}")
+        return "\n".join(rows)
+
+
+def _line_of(field: str, lines: dict[str, int]) -> int | None:
+    """The line of the field or of its closest parent present in the file."""
+    name = field
+    while name:
+        base = name.split("[")[0] if name.endswith("]") else name
+        for key in (name, base):
+            if key in lines:
+                return lines[key]
+        name = name.rpartition(".")[0]
+    return None
+
+
+def _field_types(schema: type) -> dict[str, Any]:
+    hints = typing.get_type_hints(schema)
+    return {f.name: hints[f.name] for f in dataclasses.fields(schema)}
+
+
+def _walk(node: yaml.Node, schema: Any, prefix: str, lines: dict[str, int],
+          problems: list[Problem]) -> None:
+    """Record the line of every key and report keys the schema does not know."""
+    if dataclasses.is_dataclass(schema):
+        if not isinstance(node, yaml.MappingNode):
+            problems.append(Problem(prefix or "<root>", "expected a mapping of fields"))
+            return
+        known = _field_types(schema)
+        for key_node, value_node in node.value:
+            key = key_node.value
+            name = f"{prefix}.{key}" if prefix else key
+            lines[name] = key_node.start_mark.line + 1
+            if key not in known:
+                problems.append(Problem(name, "unknown field (known: " + ", ".join(known) + ")"))
+                continue
+            _walk(value_node, known[key], name, lines, problems)
+        return
+    origin = typing.get_origin(schema)
+    if origin is list:
+        if not isinstance(node, yaml.SequenceNode):
+            problems.append(Problem(prefix, "expected a list"))
+            return
+        (item_type,) = typing.get_args(schema)
+        for i, item in enumerate(node.value):
+            name = f"{prefix}[{i}]"
+            lines[name] = item.start_mark.line + 1
+            _walk(item, item_type, name, lines, problems)
+        return
+    if schema in (float, int, bool, str):
+        if not isinstance(node, yaml.ScalarNode):
+            problems.append(Problem(prefix, f"expected a {schema.__name__}"))
+            return
+        if schema is float:
+            try:
+                value = float(node.value)
+            except ValueError:
+                problems.append(Problem(prefix, f"not a number: {node.value!r}"))
+                return
+            if not math.isfinite(value):
+                problems.append(Problem(prefix, f"must be finite, got {node.value!r}"))
+        elif schema is bool and node.value.lower() not in ("true", "false"):
+            problems.append(Problem(prefix, f"expected true or false, got {node.value!r}"))
+
+
+def load_typed(path: str | pathlib.Path, schema: type[T], *, defaults: T | None = None,
+               validate: Callable[[T], list[Problem]] | None = None) -> T:
+    """Load ``path`` into ``schema`` (fields missing from the file keep ``defaults``).
+
+    Raises ParameterError naming the file, line and field for a missing or unreadable file,
+    YAML syntax errors, unknown keys, wrong types and every problem ``validate`` returns.
+    """
+    path = pathlib.Path(path)
+    source = str(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ParameterError(source, [Problem("<file>", f"cannot be read: {e.strerror}")]) from e
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        lines = {"<yaml>": mark.line + 1} if mark is not None else {}
+        raise ParameterError(source, [Problem("<yaml>", f"not valid YAML: {e}")], lines) from e
+    lines: dict[str, int] = {}
+    problems: list[Problem] = []
+    if root is not None:
+        _walk(root, schema, "", lines, problems)
+    if problems:
+        raise ParameterError(source, problems, lines)
+    base = copy.deepcopy(defaults) if defaults is not None else schema()
+    try:
+        value = yaml_load_typed(schema=schema, data=text or "{}", defaults=base) \
+            if root is not None else base
+    except (RuntimeError, ValueError, TypeError) as e:
+        raise ParameterError(source, [Problem("<root>", str(e))], lines) from e
+    if validate is not None:
+        problems = validate(value)
+        if problems:
+            raise ParameterError(source, problems, lines)
+    return value

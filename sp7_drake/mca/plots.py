@@ -1,0 +1,109 @@
+"""Figures of an MCA run (matplotlib, headless): each returns a Figure, the caller saves it."""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sp7_drake.mca.params import TILT_AXES, ClassicalMcaParams, box_si  # noqa: E402
+from sp7_drake.mca.simulate import McaRun  # noqa: E402
+from sp7_drake.mca.summary import POSE_AXES, tilt_rates, workspace_use  # noqa: E402
+
+_INPUT_LABELS = ("ax [m/s²]", "ay [m/s²]", "az [m/s²]", "ωx [deg/s]", "ωy [deg/s]", "ωz [deg/s]")
+_POSE_LABELS = ("x [mm]", "y [mm]", "z [mm]", "roll [deg]", "pitch [deg]", "yaw [deg]")
+_POSE_SCALE = (1e3, 1e3, 1e3, math.degrees(1), math.degrees(1), math.degrees(1))
+
+
+def input_vs_reference(params: ClassicalMcaParams, run: McaRun, title: str) -> plt.Figure:
+    """Per axis: the vehicle input (left axis) and the platform reference (right axis) with
+    the prescribed workspace limits."""
+    fig, axes = plt.subplots(6, 1, figsize=(11, 13), sharex=True)
+    box = box_si(params.workspace)
+    for j, ax in enumerate(axes):
+        scale_in = 1.0 if j < 3 else math.degrees(1)
+        ax.plot(run.t, run.vehicle_motion[:, j] * scale_in, color="0.55", lw=1.0,
+                label="vehicle input")
+        ax.set_ylabel(_INPUT_LABELS[j], color="0.35")
+        ax.grid(alpha=0.3)
+        right = ax.twinx()
+        right.plot(run.t, run.platform_reference[:, j] * _POSE_SCALE[j], color="tab:blue",
+                   lw=1.4, label="platform reference")
+        if j in (3, 4):
+            right.plot(run.t, run.tilt[:, j - 3] * _POSE_SCALE[j], color="tab:orange", lw=1.0,
+                       ls="--", label="of which tilt")
+        lo, hi = box[POSE_AXES[j]]
+        for limit in (lo, hi):
+            right.axhline(limit * _POSE_SCALE[j], color="tab:red", lw=0.8, ls=":")
+        right.set_ylabel(_POSE_LABELS[j], color="tab:blue")
+        if j == 0:
+            handles = ax.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
+            labels = ax.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
+            handles.append(plt.Line2D([], [], color="tab:red", ls=":", lw=0.8))
+            labels.append("workspace limit")
+            ax.legend(handles, labels, loc="upper right", fontsize=8, ncol=4)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def tilt_against_threshold(params: ClassicalMcaParams, run: McaRun, title: str) -> plt.Figure:
+    """Tilt rate and acceleration of each axis against the perception thresholds."""
+    rate, acceleration = tilt_rates(run.tilt, params.dt)
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    for i, axis in enumerate(TILT_AXES):
+        limits = getattr(params.tilt, axis)
+        for row, (values, limit, unit) in enumerate(
+                ((rate[:, i], limits.rate_limit_deg_s, "deg/s"),
+                 (acceleration[:, i], limits.acceleration_limit_deg_s2, "deg/s²"))):
+            ax = axes[row, i]
+            ax.plot(run.t, np.degrees(values), color="tab:blue", lw=1.0)
+            ax.axhline(limit, color="tab:red", ls="--", lw=0.9, label=f"threshold ±{limit:g}")
+            ax.axhline(-limit, color="tab:red", ls="--", lw=0.9)
+            ax.set_ylabel(f"{axis} tilt {'rate' if row == 0 else 'accel.'} [{unit}]")
+            ax.grid(alpha=0.3)
+            ax.legend(loc="upper right", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def workspace_use_figure(params: ClassicalMcaParams, run: McaRun, title: str) -> plt.Figure:
+    """Use of each axis's room over time and its peak, against 100 % (the box)."""
+    use = workspace_use(params, run.platform_reference[:, 0:6])
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(11, 7),
+                                      gridspec_kw={"height_ratios": [2, 1]})
+    for j, axis in enumerate(POSE_AXES):
+        top.plot(run.t, use[:, j], lw=1.0, label=axis)
+    top.axhline(100.0, color="tab:red", ls="--", lw=0.9, label="prescribed workspace")
+    top.set_xlabel("t [s]")
+    top.set_ylabel("use of the room [%]")
+    top.set_ylim(0, 110)
+    top.grid(alpha=0.3)
+    top.legend(ncol=7, fontsize=8, loc="upper right")
+    peaks = use.max(axis=0, initial=0.0)
+    bars = bottom.bar(POSE_AXES, peaks, color=["tab:red" if p >= 99.9 else "tab:blue"
+                                                for p in peaks])
+    bottom.bar_label(bars, fmt="%.0f %%", fontsize=8)
+    bottom.axhline(100.0, color="tab:red", ls="--", lw=0.9)
+    bottom.set_ylabel("peak use [%]")
+    bottom.set_ylim(0, 115)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def figures(params: ClassicalMcaParams, run: McaRun, title: str) -> dict[str, plt.Figure]:
+    """The run's figures by file name."""
+    return {
+        "input_vs_reference.png": input_vs_reference(params, run, title),
+        "tilt.png": tilt_against_threshold(params, run, title),
+        "workspace_use.png": workspace_use_figure(params, run, title),
+    }

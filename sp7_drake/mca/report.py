@@ -1,0 +1,51 @@
+"""The files of `sp7 mca`: reference.csv, summary.json and the figures."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mca.plots import figures
+from sp7_drake.mca.simulate import McaRun
+from sp7_drake.mca.summary import summarize
+
+REFERENCE_COLUMNS = ("t", "x", "y", "z", "roll", "pitch", "yaw", "vx", "vy", "vz",
+                     "roll_rate", "pitch_rate", "yaw_rate", "tilt_roll", "tilt_pitch")
+
+
+def reference_table(run: McaRun) -> np.ndarray:
+    """(K, 15) rows of reference.csv, SI (m, rad, m/s, rad/s)."""
+    return np.column_stack([run.t, run.platform_reference, run.tilt])
+
+
+def run_summary(params: ClassicalMcaParams, run: McaRun, source: str, extra: dict) -> dict:
+    """summary.json's content."""
+    summary = {
+        "source": source,
+        "duration_s": run.duration_s,
+        "samples": int(len(run.t)),
+        "sample_rate_hz": params.sample_rate_hz,
+        "realtime_factor": run.realtime_factor,
+        "simulation_wall_time_s": run.wall_time_s,
+        "build_time_s": run.build_time_s,
+    }
+    summary.update(summarize(params, run.platform_reference, run.tilt))
+    summary.update(extra)
+    return summary
+
+
+def write_report(folder: pathlib.Path, params: ClassicalMcaParams, run: McaRun, source: str,
+                 extra: dict) -> dict:
+    """Write reference.csv, summary.json and the PNG figures into folder; return the summary."""
+    np.savetxt(folder / "reference.csv", reference_table(run), delimiter=",",
+               header=",".join(REFERENCE_COLUMNS), comments="", fmt="%.9g")
+    summary = run_summary(params, run, source, extra)
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    for name, fig in figures(params, run, f"Classical MCA: {source}").items():
+        fig.savefig(folder / name, dpi=110)
+        plt.close(fig)
+    return summary

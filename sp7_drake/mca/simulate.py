@@ -1,0 +1,82 @@
+"""Run the MCA Diagram on a sampled vehicle motion: the library entry behind `sp7 mca`."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+
+from sp7_drake.mca.builder import MakeClassicalMca
+from sp7_drake.mca.params import ClassicalMcaParams
+
+
+@dataclasses.dataclass(frozen=True)
+class McaRun:
+    """One MCA run. Row k of every array belongs to input sample k at time t[k]."""
+
+    t: np.ndarray                   # (K,) s
+    vehicle_motion: np.ndarray      # (K, 6) the input, SI, vehicle frame
+    platform_reference: np.ndarray  # (K, 12) x y z [m], roll pitch yaw [rad], their rates
+    tilt: np.ndarray                # (K, 2) tilt roll, pitch [rad]
+    build_time_s: float             # building the Diagram and Simulator [s]
+    wall_time_s: float              # Simulator.AdvanceTo [s]
+
+    @property
+    def duration_s(self) -> float:
+        return float(len(self.t) / self.sample_rate_hz) if len(self.t) else 0.0
+
+    @property
+    def sample_rate_hz(self) -> float:
+        return float(1.0 / (self.t[1] - self.t[0])) if len(self.t) > 1 else float("nan")
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second of the simulation loop."""
+        return self.duration_s / self.wall_time_s if self.wall_time_s > 0 else float("inf")
+
+
+def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
+                 t0: float = 0.0) -> McaRun:
+    """Run the MCA Diagram from rest on vehicle_motion (K, 6) sampled at params' rate.
+
+    The input is held constant over each sample period (a zero-order hold centred on the
+    sample times, so that the MCA's update at t_k reads exactly sample k).
+    """
+    u = np.asarray(vehicle_motion, dtype=float)
+    if u.ndim != 2 or u.shape[1] != 6 or u.shape[0] < 1:
+        raise ValueError(f"vehicle_motion must be (K >= 1, 6), got {u.shape}")
+    if not np.all(np.isfinite(u)):
+        raise ValueError("vehicle_motion has NaN or infinite values")
+    start = time.perf_counter()
+    dt = 1.0 / params.sample_rate_hz
+    k_count = u.shape[0]
+    breaks = (np.arange(k_count + 1) - 0.5) * dt
+    samples = np.vstack([u, u[-1:]]).T
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem(
+        "vehicle_motion", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(breaks, samples)))
+    mca = builder.AddNamedSystem("mca", MakeClassicalMca(params))
+    builder.Connect(source.get_output_port(), mca.GetInputPort("vehicle_motion"))
+    reference_log = LogVectorOutput(mca.GetOutputPort("platform_reference"), builder, dt)
+    tilt_log = LogVectorOutput(mca.GetOutputPort("tilt"), builder, dt)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.Initialize()
+    built = time.perf_counter()
+    # The log taken at t_(k+1) holds the state after the update at t_k, i.e. the answer to
+    # input sample k; stop a quarter sample after t_K so that t_K is logged.
+    simulator.AdvanceTo((k_count + 0.25) * dt)
+    done = time.perf_counter()
+    context = simulator.get_context()
+    reference = reference_log.FindLog(context).data().T[1:k_count + 1]
+    tilt = tilt_log.FindLog(context).data().T[1:k_count + 1]
+    if reference.shape[0] != k_count:
+        raise RuntimeError(f"logged {reference.shape[0]} samples, expected {k_count}")
+    return McaRun(t=t0 + np.arange(k_count) * dt, vehicle_motion=u,
+                  platform_reference=reference, tilt=tilt,
+                  build_time_s=built - start, wall_time_s=done - built)

@@ -1,0 +1,105 @@
+"""The classical MCA's LeafSystems: thin Drake wrappers around the step functions.
+
+Each system holds its packed parameters (one set) and calls one compiled step function per
+sample; all state lives in the Context (one discrete state vector per system, layout in
+channels.py, outputs first). Discrete at the MCA sample period, first update at t = 0.
+Outputs are state output ports, so reading them costs no Python.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from sp7_drake.mca.channels import (
+    ROTATIONAL_STATE, TILT_STATE, TRANSLATIONAL_STATE, RotationalArrays, ScalingArrays,
+    TiltArrays, TranslationalArrays, rotational_update, scale_update, tilt_update,
+    translational_update)
+
+
+def _require_single(arrays, name: str) -> None:
+    count = next(v for v in arrays if isinstance(v, np.ndarray)).shape[0]
+    if count != 1:
+        raise ValueError(f"{name} takes the arrays of one parameter set, got {count}")
+
+
+class InputScaling(LeafSystem):
+    """vehicle_motion (6) -> scaled_motion (6): hard limits, then linear or knee scaling.
+
+    Stateless; units of each element are kept (m/s^2 for 0:3, rad/s for 3:6).
+    """
+
+    def __init__(self, arrays: ScalingArrays):
+        super().__init__()
+        _require_single(arrays, "InputScaling")
+        self._arrays = arrays
+        self._input = self.DeclareVectorInputPort("vehicle_motion", 6)
+        self.DeclareVectorOutputPort("scaled_motion", 6, self._calc)
+
+    def _calc(self, context, output):
+        scale_update(self._arrays, self._input.Eval(context), output.get_mutable_value())
+
+
+class TranslationalChannel(LeafSystem):
+    """scaled_motion (6), platform_reference (12) -> state (24).
+
+    state[0:6] = [x, y, z] excursion from neutral in W [m] and its rate [m/s]; the rest is
+    the linear channel (channels.py). The previous sample's platform orientation
+    (platform_reference[3:6]) rotates the acceleration into W.
+    """
+
+    def __init__(self, arrays: TranslationalArrays):
+        super().__init__()
+        _require_single(arrays, "TranslationalChannel")
+        self._arrays = arrays
+        self._scaled = self.DeclareVectorInputPort("scaled_motion", 6)
+        self._reference = self.DeclareVectorInputPort("platform_reference", 12)
+        state = self.DeclareDiscreteState(TRANSLATIONAL_STATE)
+        self.DeclareStateOutputPort("state", state)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        translational_update(self._arrays, discrete_state.get_mutable_value(),
+                             self._scaled.Eval(context), self._reference.Eval(context))
+
+
+class RotationalChannel(LeafSystem):
+    """scaled_motion (6), platform_reference (12) -> state (18).
+
+    state[0:6] = this channel's roll, pitch, yaw [rad] and their rates [rad/s]. The previous
+    sample's orientation (platform_reference[3:6]) feeds the Euler-rate transform.
+    """
+
+    def __init__(self, arrays: RotationalArrays):
+        super().__init__()
+        _require_single(arrays, "RotationalChannel")
+        self._arrays = arrays
+        self._scaled = self.DeclareVectorInputPort("scaled_motion", 6)
+        self._reference = self.DeclareVectorInputPort("platform_reference", 12)
+        state = self.DeclareDiscreteState(ROTATIONAL_STATE)
+        self.DeclareStateOutputPort("state", state)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        rotational_update(self._arrays, discrete_state.get_mutable_value(),
+                          self._scaled.Eval(context), self._reference.Eval(context))
+
+
+class TiltCoordination(LeafSystem):
+    """scaled_motion (6) -> state (10): low-pass, tilt angles, perception-rate limiter.
+
+    state[0:4] = tilt [roll, pitch] [rad] and their rates [rad/s]; |rate| and |acceleration|
+    stay below the configured perception thresholds at every sample.
+    """
+
+    def __init__(self, arrays: TiltArrays):
+        super().__init__()
+        _require_single(arrays, "TiltCoordination")
+        self._arrays = arrays
+        self._scaled = self.DeclareVectorInputPort("scaled_motion", 6)
+        state = self.DeclareDiscreteState(TILT_STATE)
+        self.DeclareStateOutputPort("state", state)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        tilt_update(self._arrays, discrete_state.get_mutable_value(), self._scaled.Eval(context))

@@ -1,0 +1,28 @@
+"""Writing a run's files all or nothing: everything goes to a temporary folder first and is
+moved into place only when every file was written."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import pathlib
+import shutil
+import tempfile
+from collections.abc import Iterator
+
+
+@contextlib.contextmanager
+def staged_output(out_dir: str | pathlib.Path) -> Iterator[pathlib.Path]:
+    """Yield a temporary folder next to out_dir; on success its files replace those of
+    out_dir (created if needed), on any exception nothing of it remains."""
+    out_dir = pathlib.Path(out_dir)
+    parent = out_dir.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    stage = pathlib.Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=parent))
+    try:
+        yield stage
+        out_dir.mkdir(exist_ok=True)
+        for item in stage.iterdir():
+            os.replace(item, out_dir / item.name)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
