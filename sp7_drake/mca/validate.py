@@ -69,8 +69,11 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
             problems.append(Problem(f"{name}.mode", f"must be one of {SCALING_MODES}, "
                                     f"got {s.mode!r}"))
         _positive(problems, f"{name}.gain", s.gain)
-        _check_interval(problems, f"{name}.knee_min/knee_max", [s.knee_min, s.knee_max])
-        _check_interval(problems, f"{name}.hard_min/hard_max", [s.hard_min, s.hard_max])
+        for low in ("knee", "hard"):
+            lo, hi = getattr(s, f"{low}_min"), getattr(s, f"{low}_max")
+            if not (_finite(lo) and _finite(hi)) or not lo < hi:
+                problems.append(Problem(f"{name}.{low}_min", f"must be below {low}_max "
+                                        f"({lo!r} >= {hi!r})"))
         if not _finite(s.knee_factor) or not 0.0 <= s.knee_factor <= 1.0:
             problems.append(Problem(f"{name}.knee_factor", f"must lie in [0, 1] (the scaling "
                                     f"must not decrease), got {s.knee_factor!r}"))

@@ -1,0 +1,103 @@
+"""Parameter files: the shipped defaults, and refusals that name the field and line."""
+
+import dataclasses
+import pathlib
+
+import pytest
+import yaml
+
+from sp7_drake.config import ParameterError
+from sp7_drake.mca.loading import load_mca_params
+from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mca.validate import check
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+SHIPPED = REPO / "diagrams" / "classical_mca.yaml"
+
+
+def test_shipped_yaml_equals_the_dataclass_defaults():
+    assert load_mca_params(SHIPPED) == ClassicalMcaParams()
+
+
+def test_shipped_yaml_sets_every_field():
+    """The YAML is the documented source of every default: no field left implicit."""
+    raw = yaml.safe_load(SHIPPED.read_text())
+
+    def walk(obj, data, prefix):
+        for f in dataclasses.fields(obj):
+            assert f.name in data, f"{prefix}{f.name} missing from {SHIPPED.name}"
+            value = getattr(obj, f.name)
+            if dataclasses.is_dataclass(value):
+                walk(value, data[f.name], f"{prefix}{f.name}.")
+    walk(ClassicalMcaParams(), raw, "")
+
+
+def test_shipped_workspace_is_table_2_1():
+    reference = yaml.safe_load((REPO / "sp7_drake" / "data" / "sp7_workspace.yaml").read_text())
+    box = ClassicalMcaParams().workspace
+    for axis, interval in reference["prescribed"].items():
+        assert getattr(box, axis) == interval
+
+
+def _load(tmp_path, text):
+    path = tmp_path / "params.yaml"
+    path.write_text(text)
+    with pytest.raises(ParameterError) as info:
+        load_mca_params(path)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("text, line, field, reason", [
+    ("sample_rate_hz: 125\nscaling:\n  surge:\n    gian: 0.3\n", 4, "scaling.surge.gian",
+     "unknown field"),
+    ("translational:\n  sway:\n    highpass_poles_rad_s: [4.0, -1.0, 1.0]\n", 3,
+     "translational.sway.highpass_poles_rad_s[1]", "> 0"),
+    ("workspace:\n  roll_deg: [5.0, -5.0]\n", 2, "workspace.roll_deg", "min < max"),
+    ("scaling:\n  yaw:\n    hard_min: 2.0\n    hard_max: 1.0\n", 3, "scaling.yaw.hard_min",
+     "below hard_max"),
+    ("rotational:\n  roll:\n    highpass_poles_rad_s: [1.0e-13, 2.0]\n", 3,
+     "rotational.roll.highpass_poles_rad_s", "not stable"),
+    ("sample_rate_hz: 10\n", 1, "translational.surge.highpass_poles_rad_s", None),
+    ("tilt:\n  pitch:\n    max_angle_deg: 7.5\n", 3, "tilt.pitch.max_angle_deg", "no room"),
+    ("scaling:\n  roll:\n    mode: cubic\n", 3, "scaling.roll.mode", "one of"),
+    ("tilt:\n  exact: maybe\n", 2, "tilt.exact", "true or false"),
+    ("neutral:\n  heave_mm: 300.0\n", 2, "neutral.heave_mm", "not inside"),
+    ("translational:\n  surge:\n    velocity_limit_m_s: abc\n", 3,
+     "translational.surge.velocity_limit_m_s", "not a number"),
+], ids=["unknown-key", "negative-cutoff", "min>max", "hard-min>max", "unstable-discrete",
+        "above-nyquist", "tilt-budget", "bad-mode", "bad-bool", "neutral-outside", "not-number"])
+def test_bad_parameter_file_is_refused_naming_line_and_field(tmp_path, text, line, field,
+                                                             reason):
+    if field == "translational.surge.highpass_poles_rad_s":
+        # 10 Hz: Nyquist 31.4 rad/s, so a 40 rad/s pole must be refused.
+        text += "translational:\n  surge:\n    highpass_poles_rad_s: [40.0, 4.0, 1.0]\n"
+        line, reason = 4, "Nyquist"
+    message = _load(tmp_path, text)
+    assert f"params.yaml:{line}: field '{field}" in message
+    assert reason in message
+
+
+def test_missing_file_is_refused(tmp_path):
+    assert "cannot be read" in _load_missing(tmp_path / "nope.yaml")
+
+
+def _load_missing(path):
+    with pytest.raises(ParameterError) as info:
+        load_mca_params(path)
+    return str(info.value)
+
+
+def test_partial_file_keeps_the_other_defaults(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text("scaling:\n  surge:\n    gain: 0.1\n")
+    p = load_mca_params(path)
+    assert p.scaling.surge.gain == 0.1
+    assert p.scaling.sway == ClassicalMcaParams().scaling.sway
+    assert p.translational == ClassicalMcaParams().translational
+
+
+def test_check_refuses_objects_built_in_code():
+    p = ClassicalMcaParams()
+    p.tilt.roll.rate_limit_deg_s = 0.0
+    with pytest.raises(ParameterError, match="tilt.roll.rate_limit_deg_s"):
+        check(p)
