@@ -234,8 +234,12 @@ def rate_limited_follower(target, angle_prev, rate_prev, rate_limit, acceleratio
     error = target - angle_prev
     distance = abs(error)
     half_step = 0.5 * acceleration_limit * dt
-    # Highest speed from which braking at acceleration_limit stops within `distance`.
-    braking_speed = math.sqrt(half_step * half_step + 2.0 * acceleration_limit * distance) \
+    # Highest speed from which braking at acceleration_limit, one step of dt at a time,
+    # stops within `distance`: v^2 / (2 a) + v dt / 2 <= distance - a dt^2 / 8. The a dt^2 / 8
+    # covers the gap between that closed form and the exact sum of the discrete steps, so a
+    # target inside the limits (and so the limits themselves) is never overshot.
+    usable = max(distance - 0.25 * half_step * dt, 0.0)
+    braking_speed = math.sqrt(half_step * half_step + 2.0 * acceleration_limit * usable) \
         - half_step
     speed = min(braking_speed, rate_limit, distance / dt)
     desired = speed if error >= 0.0 else -speed
