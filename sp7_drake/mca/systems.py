@@ -23,6 +23,12 @@ def _require_single(arrays, name: str) -> None:
         raise ValueError(f"{name} takes the arrays of one parameter set, got {count}")
 
 
+def _warm_up(update, arrays, state_size: int, *inputs: int) -> None:
+    """Call the compiled update once on scratch data, so that loading (or compiling) the
+    kernel happens while the Diagram is built, not during the first simulated step."""
+    update(arrays, np.zeros(state_size), *[np.zeros(n) for n in inputs])
+
+
 class InputScaling(LeafSystem):
     """vehicle_motion (6) -> scaled_motion (6): hard limits, then linear or knee scaling.
 
@@ -35,6 +41,7 @@ class InputScaling(LeafSystem):
         self._arrays = arrays
         self._input = self.DeclareVectorInputPort("vehicle_motion", 6)
         self.DeclareVectorOutputPort("scaled_motion", 6, self._calc)
+        scale_update(arrays, np.zeros(6), np.zeros(6))
 
     def _calc(self, context, output):
         scale_update(self._arrays, self._input.Eval(context), output.get_mutable_value())
@@ -57,6 +64,7 @@ class TranslationalChannel(LeafSystem):
         state = self.DeclareDiscreteState(TRANSLATIONAL_STATE)
         self.DeclareStateOutputPort("state", state)
         self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        _warm_up(translational_update, arrays, TRANSLATIONAL_STATE, 6, 12)
 
     def _update(self, context, discrete_state):
         translational_update(self._arrays, discrete_state.get_mutable_value(),
@@ -79,6 +87,7 @@ class RotationalChannel(LeafSystem):
         state = self.DeclareDiscreteState(ROTATIONAL_STATE)
         self.DeclareStateOutputPort("state", state)
         self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        _warm_up(rotational_update, arrays, ROTATIONAL_STATE, 6, 12)
 
     def _update(self, context, discrete_state):
         rotational_update(self._arrays, discrete_state.get_mutable_value(),
@@ -100,6 +109,7 @@ class TiltCoordination(LeafSystem):
         state = self.DeclareDiscreteState(TILT_STATE)
         self.DeclareStateOutputPort("state", state)
         self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        _warm_up(tilt_update, arrays, TILT_STATE, 6)
 
     def _update(self, context, discrete_state):
         tilt_update(self._arrays, discrete_state.get_mutable_value(), self._scaled.Eval(context))
