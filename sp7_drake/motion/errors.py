@@ -1,0 +1,34 @@
+"""The one exception raised for unreadable or invalid motion input files."""
+
+from __future__ import annotations
+
+import os
+
+
+class MotionInputError(ValueError):
+    """A motion input file cannot be used.
+
+    Attributes:
+        path: the file as given by the caller (``str``).
+        line: 1-based physical line number in the file (1 = the header line,
+            so the first data row is line 2), or ``None`` when the problem is
+            not tied to one line (missing file, empty file, too few rows).
+        reason: what is wrong, in words, e.g. ``"column 'ay' is not a number: 'abc'"``.
+
+    ``str(err)`` is ``"<path>:<line>: <reason>"``, or ``"<path>: <reason>"``
+    when ``line`` is ``None`` (the usual compiler-style location prefix, so
+    editors can jump to it).
+    """
+
+    def __init__(self, path: str | os.PathLike, line: int | None, reason: str):
+        path = os.fspath(path)
+        path = path.decode(errors="replace") if isinstance(path, bytes) else path
+        super().__init__(path, line, reason)
+        self.path = path
+        self.line = line
+        self.reason = reason
+
+    def __str__(self) -> str:
+        if self.line is None:
+            return f"{self.path}: {self.reason}"
+        return f"{self.path}:{self.line}: {self.reason}"

@@ -1,0 +1,78 @@
+"""Motion input files -> ``RawMotion`` (vehicle motion in the body frame V).
+
+Formats (``read_motion(path, fmt)``):
+
+``"native"`` (``read_native_csv``)
+    The project's own CSV: header exactly ``t,ax,ay,az,wx,wy,wz`` in any order
+    (columns are mapped by name; missing, unexpected and duplicate columns are
+    errors, so a column in other units or a typo is never silently dropped).
+    ``t`` [s] strictly increasing, may be uneven; ``ax, ay, az`` linear
+    acceleration [m/s^2], gravity NOT included; ``wx, wy, wz`` angular velocity
+    [rad/s]; all in V (ISO 8855: x forward, y left, z up).
+
+``"xplane-sp7"`` (``read_xplane_sp7_csv``)
+    The SP7 lab's X-Plane recordings: header exactly
+    ``t_s,ax,ay,az,vroll,vpitch,vyaw``. The accelerations are world-frame
+    (X-Plane local OpenGL axes: x east, y up, z south) [m/s^2] without gravity,
+    the rates are body P, Q, R [deg/s] (x forward, y right, z down). Mapping
+    to V: ``omega_V = (P, -Q, -R) * pi/180``, and the acceleration is rotated
+    into V with the attitude integrated from ``omega_V`` (level start, heading
+    fitted so the nose follows the velocity). Evidence, from the recording
+    itself, in ``sp7_drake.motion.xplane``; the decisive number: with this
+    mapping the reconstructed velocity stays within 22 deg of the nose for the
+    whole flight, and within 26 deg for at most 54 % of it if the columns are
+    read as body axes. The first (all-zero) row is kept.
+
+Any problem (missing or empty file, bad header, non-numeric, empty or
+non-finite cell, wrong field count, time not strictly increasing, fewer than 2
+data rows) raises ``MotionInputError`` with the file, the line (1 = header)
+and the reason, e.g. ``runs/x.csv:7: column 'ay' is not a number: 'abc'``.
+Reading rules: ``sp7_drake.motion.table``.
+"""
+
+from __future__ import annotations
+
+import os
+
+from sp7_drake.motion.signal import MOTION_COLUMNS, RawMotion
+from sp7_drake.motion.table import read_table
+from sp7_drake.motion.xplane import XPLANE_SP7_COLUMNS, xplane_sp7_to_vehicle
+
+NATIVE_COLUMNS = ("t",) + MOTION_COLUMNS
+"""Header of the native format, in the order it is written."""
+
+
+def read_native_csv(path: str | os.PathLike) -> RawMotion:
+    """Read a native-format CSV (see the module docstring). Raises ``MotionInputError``."""
+    table = read_table(path, NATIVE_COLUMNS, time_column="t")
+    return RawMotion(t=table.data[:, 0], values=table.data[:, 1:], source=os.fspath(path))
+
+
+def read_xplane_sp7_csv(path: str | os.PathLike) -> RawMotion:
+    """Read an SP7-lab X-Plane recording and map it to V (see the module docstring).
+
+    Returns all rows, the first all-zero row included, on the file's own time
+    base (X-Plane simulation time, s). Raises ``MotionInputError``.
+    """
+    table = read_table(path, XPLANE_SP7_COLUMNS, time_column="t_s")
+    t = table.data[:, 0]
+    values = xplane_sp7_to_vehicle(t, accel_ogl=table.data[:, 1:4], pqr_deg_s=table.data[:, 4:7])
+    return RawMotion(t=t, values=values, source=os.fspath(path))
+
+
+READERS = {"native": read_native_csv, "xplane-sp7": read_xplane_sp7_csv}
+"""Format name -> reader function."""
+
+
+def read_motion(path: str | os.PathLike, fmt: str = "native") -> RawMotion:
+    """Read a motion file in format ``fmt`` (one of ``READERS``).
+
+    Raises:
+        ValueError: unknown ``fmt`` (the message lists the known ones).
+        MotionInputError: the file cannot be used.
+    """
+    try:
+        reader = READERS[fmt]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown motion format {fmt!r}; known formats: {', '.join(READERS)}") from None
+    return reader(path)

@@ -1,0 +1,186 @@
+"""Motion signals: what the motion-cueing algorithm (MCA) takes as input.
+
+A motion signal is the motion of the *vehicle* (car, aircraft), not of the
+platform: its linear acceleration and angular velocity, expressed in the
+vehicle body frame V (ISO 8855: x forward, y left, z up; angular rates
+right-handed about those axes, so a positive pitch rate is nose *down* and a
+positive yaw rate turns left). The linear acceleration is kinematic: gravity is
+NOT included (a vehicle parked on a slope reads zero); adding gravity to form
+the specific force is the MCA's job.
+
+``RawMotion`` holds samples as read from a file (time stamps possibly uneven);
+``MotionSignal`` holds evenly sampled data, made by ``resample``.
+Both are frozen and hold read-only float64 copies of their arrays.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+MOTION_COLUMNS = ("ax", "ay", "az", "wx", "wy", "wz")
+"""Column order of ``values``: acceleration [m/s^2] along x, y, z of V, then
+angular velocity [rad/s] about x, y, z of V."""
+
+
+def _readonly(name: str, array, ndim: int) -> np.ndarray:
+    out = np.array(array, dtype=np.float64)  # always a private copy
+    if out.ndim != ndim:
+        raise ValueError(f"{name} must be {ndim}-D, got shape {out.shape}")
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{name} contains NaN or inf")
+    out.flags.writeable = False
+    return out
+
+
+def _check_time_and_values(t: np.ndarray, values: np.ndarray) -> None:
+    if values.shape != (t.shape[0], len(MOTION_COLUMNS)):
+        raise ValueError(
+            f"values must have shape ({t.shape[0]}, {len(MOTION_COLUMNS)}) to match t, "
+            f"got {values.shape}"
+        )
+    if t.shape[0] >= 2 and not np.all(np.diff(t) > 0):
+        raise ValueError("t must be strictly increasing")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RawMotion:
+    """Motion samples as read from a file.
+
+    Attributes:
+        t: (K,) time [s], strictly increasing, possibly unevenly spaced.
+        values: (K, 6) columns ``MOTION_COLUMNS``: linear acceleration [m/s^2]
+            (gravity not included) and angular velocity [rad/s] of the vehicle
+            in the body frame V (x forward, y left, z up).
+        source: file path or scenario name, for messages and plots.
+    """
+
+    t: np.ndarray
+    values: np.ndarray
+    source: str
+
+    def __post_init__(self):
+        t = _readonly("t", self.t, 1)
+        values = _readonly("values", self.values, 2)
+        _check_time_and_values(t, values)
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "values", values)
+
+
+@dataclasses.dataclass(frozen=True)
+class Gap:
+    """A step between two consecutive raw time stamps longer than the threshold.
+
+    Attributes:
+        t_start: raw time stamp before the gap [s].
+        t_end: raw time stamp after the gap [s] (``t_end - t_start`` is the step).
+    """
+
+    t_start: float
+    t_end: float
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the gap [s]."""
+        return self.t_end - self.t_start
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class MotionSignal:
+    """Evenly sampled motion, ready for the MCA.
+
+    Attributes:
+        t: (K,) time [s], ``t[k] = t0 + k / fs`` where ``t0`` is the first raw
+            time stamp (the original time base is kept).
+        values: (K, 6) as in ``RawMotion`` (columns ``MOTION_COLUMNS``).
+        fs: sample rate [Hz].
+        source: file path or scenario name.
+        gaps: steps of the raw time base longer than the resampling threshold;
+            the samples inside a gap are interpolated, not measured.
+    """
+
+    t: np.ndarray
+    values: np.ndarray
+    fs: float
+    source: str
+    gaps: tuple[Gap, ...] = ()
+
+    def __post_init__(self):
+        if not (math.isfinite(self.fs) and self.fs > 0):
+            raise ValueError(f"fs must be a positive finite number of Hz, got {self.fs!r}")
+        t = _readonly("t", self.t, 1)
+        values = _readonly("values", self.values, 2)
+        _check_time_and_values(t, values)
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "values", values)
+        object.__setattr__(self, "fs", float(self.fs))
+        object.__setattr__(self, "gaps", tuple(self.gaps))
+
+    @property
+    def accel(self) -> np.ndarray:
+        """(K, 3) linear acceleration in V [m/s^2], gravity not included (read-only view)."""
+        return self.values[:, :3]
+
+    @property
+    def omega(self) -> np.ndarray:
+        """(K, 3) angular velocity in V [rad/s] (read-only view)."""
+        return self.values[:, 3:]
+
+    @property
+    def duration_s(self) -> float:
+        """``t[-1] - t[0]`` [s]."""
+        return float(self.t[-1] - self.t[0])
+
+
+def resample(raw: RawMotion, fs: float, max_gap_s: float = 0.1) -> MotionSignal:
+    """Resample raw motion onto an even time grid by linear interpolation.
+
+    The grid is ``t0 + k / fs`` for every ``k >= 0`` that keeps the grid inside
+    ``[t0, t_last]`` (``t0``/``t_last`` = first/last raw time stamp), so the
+    first sample is the first raw sample and the grid never extrapolates; the
+    last grid point lies less than ``1 / fs`` before ``t_last``.
+
+    Each grid value is the straight line between the two raw samples around it
+    (exact for signals that are affine in time). Steps between consecutive raw
+    time stamps longer than ``max_gap_s`` are reported in ``MotionSignal.gaps``;
+    across such a gap the interpolation is linear too (a ramp between the last
+    sample before and the first after it): nothing was measured there, so use
+    ``gaps`` to mark or discard those samples.
+
+    Args:
+        raw: the samples to resample (at least 2).
+        fs: sample rate of the result [Hz], > 0.
+        max_gap_s: a raw step longer than this [s] is reported as a gap (> 0;
+            ``math.inf`` reports none).
+
+    Raises:
+        ValueError: fs or max_gap_s not positive, or fewer than 2 raw samples.
+    """
+    fs = float(fs)
+    max_gap_s = float(max_gap_s)
+    if not (math.isfinite(fs) and fs > 0):
+        raise ValueError(f"fs must be a positive finite number of Hz, got {fs!r}")
+    if not max_gap_s > 0:  # also rejects NaN
+        raise ValueError(f"max_gap_s must be > 0 s, got {max_gap_s!r}")
+    t_raw, v_raw = raw.t, raw.values
+    if t_raw.shape[0] < 2:
+        raise ValueError(f"resampling needs at least 2 samples, {raw.source} has {t_raw.shape[0]}")
+
+    t0 = t_raw[0]
+    span = t_raw[-1] - t0
+    # The relative tolerance absorbs rounding in span * fs, so a grid point
+    # that falls on the last raw time stamp is kept.
+    n = int(math.floor(span * fs * (1.0 + 4.0 * np.finfo(float).eps))) + 1
+    t = t0 + np.arange(n) / fs
+
+    # Segment index i with t_raw[i] <= t < t_raw[i+1] (the last segment is closed).
+    i = np.clip(np.searchsorted(t_raw, t, side="right") - 1, 0, t_raw.shape[0] - 2)
+    t_lo, t_hi = t_raw[i], t_raw[i + 1]
+    w = np.clip((t - t_lo) / (t_hi - t_lo), 0.0, 1.0)[:, None]
+    values = (1.0 - w) * v_raw[i] + w * v_raw[i + 1]  # exact at both ends of a segment
+
+    steps = np.diff(t_raw)
+    gaps = tuple(Gap(float(t_raw[k]), float(t_raw[k + 1])) for k in np.flatnonzero(steps > max_gap_s))
+    return MotionSignal(t=t, values=values, fs=fs, source=raw.source, gaps=gaps)
