@@ -17,10 +17,12 @@ scaling:
   # mode: linear = eq. 1.5 (clamp at the knee), knee = eq. 1.6 (slope gain*(1-knee_factor)
   # beyond it; knee_factor 0.7 as printed in eq. 1.6). hard_min/max: eqs. 2.13-2.15 on the raw
   # input, wide enough to pass any real vehicle (40 m/s^2 ~ 4 g, 5 rad/s ~ 290 deg/s).
-  # gain 0.2 keeps a -8 m/s^2 emergency stop (knee at 4 m/s^2) near 72 % of the surge room.
+  # gain 0.2 keeps a -8 m/s^2 emergency stop (knee at 4 m/s^2) near 72 % of the surge room;
+  # heave 0.15 for its smaller room (±27.5 mm): the tunnel scenario's dips use 64 % of it.
+  # `analyses/scenario_workspace_use.py` prints the peak use of every axis per scenario.
   surge: {mode: knee, gain: 0.2, knee_min: -4.0, knee_max: 4.0, knee_factor: 0.7, hard_min: -40.0, hard_max: 40.0}
   sway:  {mode: knee, gain: 0.2, knee_min: -4.0, knee_max: 4.0, knee_factor: 0.7, hard_min: -40.0, hard_max: 40.0}
-  heave: {mode: knee, gain: 0.2, knee_min: -4.0, knee_max: 4.0, knee_factor: 0.7, hard_min: -40.0, hard_max: 40.0}
+  heave: {mode: knee, gain: 0.15, knee_min: -4.0, knee_max: 4.0, knee_factor: 0.7, hard_min: -40.0, hard_max: 40.0}
   # rates: knee at 0.5 rad/s (29 deg/s), beyond the rates of road vehicles and airliners
   roll:  {mode: knee, gain: 0.5, knee_min: -0.5, knee_max: 0.5, knee_factor: 0.7, hard_min: -5.0, hard_max: 5.0}
   pitch: {mode: knee, gain: 0.5, knee_min: -0.5, knee_max: 0.5, knee_factor: 0.7, hard_min: -5.0, hard_max: 5.0}

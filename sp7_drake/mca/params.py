@@ -56,7 +56,7 @@ class Scaling:
             gain=0.2, knee_min=-4.0, knee_max=4.0, hard_min=-40.0, hard_max=40.0))
     heave: AxisScaling = dataclasses.field(
         default_factory=lambda: AxisScaling(
-            gain=0.2, knee_min=-4.0, knee_max=4.0, hard_min=-40.0, hard_max=40.0))
+            gain=0.15, knee_min=-4.0, knee_max=4.0, hard_min=-40.0, hard_max=40.0))
     roll: AxisScaling = dataclasses.field(
         default_factory=lambda: AxisScaling(
             gain=0.5, knee_min=-0.5, knee_max=0.5, hard_min=-5.0, hard_max=5.0))

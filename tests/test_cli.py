@@ -1,0 +1,94 @@
+"""The `sp7` command, end to end through subprocess (as a user runs it)."""
+
+import csv
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sp7_drake.mca.report import REFERENCE_COLUMNS
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+XPLANE = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+
+
+def sp7(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "sp7_drake.cli", *map(str, args)],
+                          capture_output=True, text=True, cwd=cwd, timeout=300,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+def test_mca_on_a_scenario_writes_every_output(tmp_path):
+    out = tmp_path / "run"
+    result = sp7("mca", "--scenario", "braking", "--out", out)
+    assert result.returncode == 0, result.stderr
+    with open(out / "reference.csv") as f:
+        rows = list(csv.reader(f))
+    assert tuple(rows[0]) == REFERENCE_COLUMNS
+    data = np.array(rows[1:], dtype=float)
+    summary = json.loads((out / "summary.json").read_text())
+    assert data.shape == (summary["samples"], 15)
+    np.testing.assert_allclose(np.diff(data[:, 0]), 1 / 125.0, rtol=1e-6)
+    assert summary["realtime_factor"] > 1.0
+    assert summary["inside_workspace"] is True
+    assert set(summary["peak_workspace_use_percent"]) == {"surge", "sway", "heave", "roll",
+                                                          "pitch", "yaw"}
+    assert 0.0 < summary["peak_workspace_use_percent"]["surge"] <= 100.0
+    for name in ("input_vs_reference.png", "tilt.png", "workspace_use.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+def test_mca_on_the_xplane_recording_reports_its_gaps(tmp_path):
+    result = sp7("mca", XPLANE, "--format", "xplane-sp7", "--out", tmp_path / "x")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "x" / "summary.json").read_text())
+    assert summary["input_gaps"][0]["t_end_s"] - summary["input_gaps"][0]["t_start_s"] == \
+        pytest.approx(1.338066, abs=1e-5)
+    assert "input gap" in result.stderr
+
+
+def test_bad_input_exits_2_names_file_and_line_and_writes_nothing(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,ax,ay,az,wx,wy,wz\n0,0,0,0,0,0,0\n0.01,0,abc,0,0,0,0\n")
+    out = tmp_path / "out"
+    result = sp7("mca", bad, "--out", out)
+    assert result.returncode == 2
+    assert f"{bad}:3:" in result.stderr and "'ay'" in result.stderr
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_bad_parameter_file_exits_2_naming_the_field(tmp_path):
+    params = tmp_path / "p.yaml"
+    params.write_text("tilt:\n  roll:\n    rate_limit_deg_s: -3\n")
+    result = sp7("mca", "--scenario", "braking", "--params", params, "--out", tmp_path / "o")
+    assert result.returncode == 2
+    assert "p.yaml:3: field 'tilt.roll.rate_limit_deg_s'" in result.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_unknown_scenario_exits_2(tmp_path):
+    result = sp7("mca", "--scenario", "nope", "--out", tmp_path / "o")
+    assert result.returncode == 2 and "tunnel_pitch" in result.stderr
+
+
+def test_scenarios_lists_every_builtin():
+    result = sp7("scenarios")
+    assert result.returncode == 0
+    names = [line.split()[0] for line in result.stdout.splitlines()]
+    assert names == ["tunnel_pitch", "takeoff", "braking", "lane_change", "roll_session",
+                     "yaw_session", "sine_sweep"]
+
+
+@pytest.mark.parametrize("args", [["--help"], ["mca", "--help"], ["scenarios", "--help"]])
+def test_help_explains_with_units(args):
+    result = sp7(*args)
+    assert result.returncode == 0
+    if args[0] == "mca":
+        for word in ("m/s^2", "rad/s", "reference.csv", "summary.json", "--params"):
+            assert word in result.stdout
