@@ -31,11 +31,13 @@ def test_input_scaling_output(params):
     system.GetInputPort("vehicle_motion").FixValue(context, u)
     y = system.GetOutputPort("scaled_motion").Eval(context)
     # surge: inside the knee; sway: beyond it (eq. 1.6); heave: hard limit then knee.
-    assert y[0] == pytest.approx(0.2 * 2.0)
-    assert y[1] == pytest.approx(0.2 * (4.0 + 0.3 * (10.0 - 4.0)))
-    assert y[2] == pytest.approx(0.2 * (-4.0 + 0.3 * (-40.0 + 4.0)))
-    assert y[3] == pytest.approx(0.5 * 0.2)
-    assert y[4] == pytest.approx(0.5 * (0.5 + 0.3 * 0.5))
+    sc = params.scaling
+    assert y[0] == pytest.approx(sc.surge.gain * 2.0)
+    assert y[1] == pytest.approx(sc.sway.gain * (4.0 + 0.3 * (10.0 - 4.0)))
+    assert y[2] == pytest.approx(sc.heave.gain * (-4.0 + 0.3 * (-40.0 + 4.0)))
+    assert y[3] == pytest.approx(sc.roll.gain * 0.2)
+    assert y[4] == pytest.approx(sc.pitch.gain * (0.5 + 0.3 * 0.5))
+    assert (sc.sway.knee_max, sc.heave.hard_min, sc.pitch.knee_max) == (4.0, -40.0, 0.5)
 
 
 def test_translational_first_step_is_the_difference_equation(params):
