@@ -10,6 +10,8 @@ import argparse
 import pathlib
 import sys
 
+import numpy as np
+
 EXIT_BAD_INPUT = 2
 
 _MCA_EPILOG = """\
@@ -49,6 +51,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="format of INPUT.csv (default: native)")
     mca.add_argument("--max-gap", type=float, default=0.1, metavar="S",
                      help="report time steps longer than S seconds as gaps (default 0.1 s)")
+    mca.add_argument("--tail", type=float, default=0.0, metavar="S",
+                     help="append S seconds of rest (zero input) to watch the washout "
+                          "(default 0)")
     mca.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
                      help="folder for reference.csv, summary.json and the figures")
 
@@ -80,9 +85,12 @@ def _run_mca(args) -> int:
     from sp7_drake.mca.simulate import simulate_mca
     from sp7_drake.outputs import staged_output
 
+    if not args.tail >= 0.0:
+        raise ValueError(f"--tail must be >= 0 s, got {args.tail}")
     params = _load_params(args.params)
     motion = _motion(args, params.sample_rate_hz)
-    run = simulate_mca(params, motion.values, t0=float(motion.t[0]))
+    rest = np.zeros((int(round(args.tail * params.sample_rate_hz)), 6))
+    run = simulate_mca(params, np.vstack([motion.values, rest]), t0=float(motion.t[0]))
     gaps = [{"t_start_s": g.t_start, "t_end_s": g.t_end} for g in motion.gaps]
     with staged_output(args.out) as stage:
         summary = write_report(stage, params, run, motion.source, {"input_gaps": gaps})

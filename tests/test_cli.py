@@ -92,3 +92,13 @@ def test_help_explains_with_units(args):
     if args[0] == "mca":
         for word in ("m/s^2", "rad/s", "reference.csv", "summary.json", "--params"):
             assert word in result.stdout
+
+
+def test_tail_appends_rest_and_the_platform_washes_out(tmp_path):
+    result = sp7("mca", "--scenario", "lane_change", "--tail", "30", "--out", tmp_path / "o")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["duration_s"] == pytest.approx(8.0 + 30.0, abs=0.01)
+    last = np.loadtxt(tmp_path / "o" / "reference.csv", delimiter=",", skiprows=1)[-1]
+    np.testing.assert_allclose(last[1:4], [0.0, 0.0, 0.4235], atol=1e-3)
+    assert np.all(np.abs(last[4:7]) < np.radians(0.05))

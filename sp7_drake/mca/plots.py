@@ -26,29 +26,35 @@ def input_vs_reference(params: ClassicalMcaParams, run: McaRun, title: str) -> p
     box = box_si(params.workspace)
     for j, ax in enumerate(axes):
         scale_in = 1.0 if j < 3 else math.degrees(1)
-        ax.plot(run.t, run.vehicle_motion[:, j] * scale_in, color="0.55", lw=1.0,
-                label="vehicle input")
+        ax.plot(run.t, run.vehicle_motion[:, j] * scale_in, color="0.55", lw=1.0)
         ax.set_ylabel(_INPUT_LABELS[j], color="0.35")
         ax.grid(alpha=0.3)
         right = ax.twinx()
         right.plot(run.t, run.platform_reference[:, j] * _POSE_SCALE[j], color="tab:blue",
-                   lw=1.4, label="platform reference")
+                   lw=1.4)
         if j in (3, 4):
             right.plot(run.t, run.tilt[:, j - 3] * _POSE_SCALE[j], color="tab:orange", lw=1.0,
-                       ls="--", label="of which tilt")
+                       ls="--")
         lo, hi = box[POSE_AXES[j]]
         for limit in (lo, hi):
             right.axhline(limit * _POSE_SCALE[j], color="tab:red", lw=0.8, ls=":")
         right.set_ylabel(_POSE_LABELS[j], color="tab:blue")
-        if j == 0:
-            handles = ax.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
-            labels = ax.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
-            handles.append(plt.Line2D([], [], color="tab:red", ls=":", lw=0.8))
-            labels.append("workspace limit")
-            ax.legend(handles, labels, loc="upper right", fontsize=8, ncol=4)
+        # Both axes symmetric about their rest value, so that the input's zero and the
+        # neutral pose sit on the same line.
+        peak = float(np.max(np.abs(run.vehicle_motion[:, j] * scale_in), initial=0.0)) or 1.0
+        ax.set_ylim(-1.1 * peak, 1.1 * peak)
+        centre, half = 0.5 * (lo + hi), 0.55 * (hi - lo)
+        right.set_ylim((centre - half) * _POSE_SCALE[j], (centre + half) * _POSE_SCALE[j])
+    handles = [plt.Line2D([], [], color="0.55", lw=1.0),
+               plt.Line2D([], [], color="tab:blue", lw=1.4),
+               plt.Line2D([], [], color="tab:orange", lw=1.0, ls="--"),
+               plt.Line2D([], [], color="tab:red", ls=":", lw=0.8)]
+    fig.legend(handles, ["vehicle input (left axis)", "platform reference (right axis)",
+                         "of which tilt", "prescribed workspace"],
+               loc="upper center", ncol=4, fontsize=9, bbox_to_anchor=(0.5, 0.965))
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(title)
-    fig.tight_layout()
+    fig.suptitle(title, y=0.993)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     return fig
 
 
