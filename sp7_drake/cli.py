@@ -80,13 +80,30 @@ def _motion(args, fs: float):
     return resample(read_motion(args.input, args.format), fs, max_gap_s=args.max_gap)
 
 
+MAX_TAIL_S = 3600.0
+
+
+def _check_mca_args(parser: argparse.ArgumentParser, args) -> None:
+    """Refuse unusable arguments before any work (argparse's usage error: exit 2)."""
+    from sp7_drake.motion.scenarios import list_scenarios
+
+    if not 0.0 <= args.tail <= MAX_TAIL_S:
+        parser.error(f"--tail must be between 0 and {MAX_TAIL_S:g} s, got {args.tail}")
+    if not args.max_gap > 0.0:
+        parser.error(f"--max-gap must be > 0 s, got {args.max_gap}")
+    names = [info.name for info in list_scenarios()]
+    if args.scenario is not None and args.scenario not in names:
+        parser.error(f"unknown scenario {args.scenario!r}; built-in: {', '.join(names)}")
+    for folder in (args.out, *args.out.resolve().parents):
+        if folder.exists() and not folder.is_dir():
+            parser.error(f"--out {args.out}: {folder} exists and is not a folder")
+
+
 def _run_mca(args) -> int:
     from sp7_drake.mca.report import write_report
     from sp7_drake.mca.simulate import simulate_mca
     from sp7_drake.outputs import staged_output
 
-    if not args.tail >= 0.0:
-        raise ValueError(f"--tail must be >= 0 s, got {args.tail}")
     params = _load_params(args.params)
     motion = _motion(args, params.sample_rate_hz)
     rest = np.zeros((int(round(args.tail * params.sample_rate_hz)), 6))
@@ -119,16 +136,18 @@ def main(argv: list[str] | None = None) -> int:
     from sp7_drake.config import ParameterError
     from sp7_drake.motion.errors import MotionInputError
 
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if args.command == "mca":
+        _check_mca_args(parser, args)
     handlers = {"mca": _run_mca, "scenarios": _run_scenarios}
     try:
         return handlers[args.command](args)
     except (MotionInputError, ParameterError) as e:
         print(f"error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except ValueError as e:
-        # Unknown scenario names and similar user errors raised by the libraries.
-        print(f"error: {e}", file=sys.stderr)
+    except OSError as e:
+        print(f"error: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
 

@@ -74,6 +74,10 @@ def _walk(node: yaml.Node, schema: Any, prefix: str, lines: dict[str, int],
             return
         known = _field_types(schema)
         for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                problems.append(Problem(prefix or "<root>", "a key must be a plain name"))
+                lines[prefix or "<root>"] = key_node.start_mark.line + 1
+                continue
             key = key_node.value
             name = f"{prefix}.{key}" if prefix else key
             lines[name] = key_node.start_mark.line + 1

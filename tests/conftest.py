@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 
 from sp7_drake.mca.params import ClassicalMcaParams
@@ -16,7 +16,13 @@ settings.register_profile("dev", deadline=None, max_examples=40,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("nightly", deadline=None, max_examples=1000,
                           suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "dev"))
+PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "dev")
+settings.load_profile(PROFILE)
+
+
+def examples(count: int) -> int:
+    """Example count of a costly property: as given in CI, 25x in the nightly profile."""
+    return count * (25 if PROFILE == "nightly" else 1)
 
 FS = 125.0
 ACC_BOUND = 40.0   # m/s^2, the wide input bounds of the workspace invariant
@@ -60,3 +66,40 @@ def vehicle_motion(draw, max_seconds: float = 20.0, segments: int = 4) -> np.nda
                    for j in range(6)]
         pieces.append(np.column_stack(columns))
     return np.vstack(pieces)
+
+
+@st.composite
+def mca_params(draw) -> ClassicalMcaParams:
+    """A parameter set far from the defaults that passes validation: gains, modes, cut-offs,
+    sigmoid bands, follower gains, tilt budgets and limits, sample rate."""
+    from sp7_drake.mca.validate import problems_of
+
+    p = ClassicalMcaParams(sample_rate_hz=draw(st.sampled_from([60.0, 125.0, 250.0])))
+    pole = st.floats(0.05, 15.0)
+    for axis in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
+        s = getattr(p.scaling, axis)
+        s.mode = draw(st.sampled_from(["linear", "knee"]))
+        s.gain = draw(st.floats(0.01, 2.0))
+        s.knee_min, s.knee_max = -draw(st.floats(0.0, 10.0)), draw(st.floats(0.01, 10.0))
+        s.knee_factor = draw(st.floats(0.0, 1.0))
+    for axis in ("surge", "sway", "heave"):
+        t = getattr(p.translational, axis)
+        t.highpass_poles_rad_s = [draw(pole) for _ in range(3)]
+        t.velocity_limit_m_s = draw(st.floats(0.01, 5.0))
+        t.sigmoid_alpha_1_m = draw(st.floats(1.0, 500.0))
+        t.return_gain_1_s = draw(st.floats(0.05, 10.0))
+    for axis in ("roll", "pitch", "yaw"):
+        r = getattr(p.rotational, axis)
+        r.highpass_poles_rad_s = [draw(pole) for _ in range(2)]
+        r.rate_limit_rad_s = draw(st.floats(0.01, 5.0))
+        r.sigmoid_alpha_1_rad = draw(st.floats(0.5, 500.0))
+        r.return_gain_1_s = draw(st.floats(0.05, 10.0))
+    p.tilt.exact = draw(st.booleans())
+    for axis, room in (("roll", 5.0), ("pitch", 7.0)):
+        t = getattr(p.tilt, axis)
+        t.lowpass_poles_rad_s = [draw(pole) for _ in range(3)]
+        t.max_angle_deg = draw(st.floats(0.0, room - 0.1))
+        t.rate_limit_deg_s = draw(st.floats(0.1, 30.0))
+        t.acceleration_limit_deg_s2 = draw(st.floats(0.01, 1e4))
+    assume(not problems_of(p))
+    return p

@@ -102,3 +102,29 @@ def test_tail_appends_rest_and_the_platform_washes_out(tmp_path):
     last = np.loadtxt(tmp_path / "o" / "reference.csv", delimiter=",", skiprows=1)[-1]
     np.testing.assert_allclose(last[1:4], [0.0, 0.0, 0.4235], atol=1e-3)
     assert np.all(np.abs(last[4:7]) < np.radians(0.05))
+
+
+@pytest.mark.parametrize("case", ["tail-inf", "out-is-file", "out-parent-is-file",
+                                  "xplane-overflow", "span-too-long", "max-gap-zero"])
+def test_unusable_arguments_exit_2_without_traceback_or_output(tmp_path, case):
+    (tmp_path / "afile").write_text("x")
+    native = tmp_path / "long.csv"
+    native.write_text("t,ax,ay,az,wx,wy,wz\n0,0,0,0,0,0,0\n1e300,0,0,0,0,0,0\n")
+    xplane = tmp_path / "xp.csv"
+    xplane.write_text("t_s,ax,ay,az,vroll,vpitch,vyaw\n0,0,0,0,0,0,0\n1,1e308,0,0,0,0,0\n"
+                      "2,0,0,0,0,0,0\n")
+    out = tmp_path / "o"
+    args, expect = {
+        "tail-inf": (["--scenario", "braking", "--tail", "inf", "--out", out], "--tail"),
+        "out-is-file": (["--scenario", "braking", "--out", tmp_path / "afile"], "not a folder"),
+        "out-parent-is-file": (["--scenario", "braking", "--out", tmp_path / "afile" / "x"],
+                               "not a folder"),
+        "xplane-overflow": ([xplane, "--format", "xplane-sp7", "--out", out], f"{xplane}:3:"),
+        "span-too-long": ([native, "--out", out], f"{native}: spans"),
+        "max-gap-zero": ([native, "--max-gap", "0", "--out", out], "--max-gap"),
+    }[case]
+    before = sorted(p.name for p in tmp_path.iterdir())
+    result = sp7("mca", *args)
+    assert result.returncode == 2, result.stderr
+    assert expect in result.stderr and "Traceback" not in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == before

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from scipy import signal
 
 from sp7_drake.mca import filters
+from sp7_drake.mca.channels import iir_step
 
 FS_VALUES = st.sampled_from([60.0, 125.0, 250.0, 1000.0])
 
@@ -66,18 +67,17 @@ def test_frequency_response_matches_continuous_well_below_nyquist(name):
 
 @given(data=st.data())
 def test_highpass_dc_gain_is_zero_and_lowpass_dc_gain_is_one(data):
+    """Run the filters the MCA runs (iir_step) on a constant input until they settle."""
     poles3, fs = data.draw(poles_below_nyquist(3))
-    poles2 = poles3[:2]
-    for design, poles in ((filters.highpass3_coefficients, poles3),
-                          (filters.highpass2_coefficients, poles2)):
+    poles3 = [max(p, 1.0) for p in poles3]  # settle within the horizon below
+    steps = int(60 * fs)
+    for design, poles, dc in ((filters.highpass3_coefficients, poles3, 0.0),
+                              (filters.highpass2_coefficients, poles3[:2], 0.0),
+                              (filters.lowpass3_coefficients, poles3, 1.0)):
         b, a = design(poles, fs)
-        assert abs(np.sum(b)) <= 1e-15 * np.sum(np.abs(b))  # a zero at z = 1: H(1) = 0
-        assert np.sum(a) > 0.0
-    b, a = filters.lowpass3_coefficients(poles3, fs)
-    # sum(a) = 8 k3 / A is small and formed by cancellation, so H(1) carries a rounding
-    # error of order eps * sum|a| / sum(a).
-    conditioning = np.sum(np.abs(a)) / np.sum(a)
-    assert np.sum(b) / np.sum(a) == pytest.approx(1.0, rel=1e-13 * conditioning)
+        w = np.zeros(len(a) - 1)
+        y = [iir_step(b, a, w, 1.0) for _ in range(steps)][-1]
+        assert y == pytest.approx(dc, abs=1e-9), (design.__name__, poles, fs)
 
 
 def test_printed_equation_2_2_numerator_is_wrong():

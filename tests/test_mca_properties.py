@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import vehicle_motion
+from conftest import examples, mca_params, vehicle_motion
 from sp7_drake.mca.batch import run_batch
 from sp7_drake.mca.params import ClassicalMcaParams, box_si
 from sp7_drake.mca.simulate import simulate_mca
@@ -24,11 +24,25 @@ UPPER = np.array([BOX[a][1] for a in POSE_AXES])
 WASHOUT_S = washout_time_bound(PARAMS)
 
 
-def assert_inside_workspace(reference):
+def assert_inside_workspace(reference, params=PARAMS):
+    box = box_si(params.workspace)
+    lower = np.array([box[a][0] for a in POSE_AXES])
+    upper = np.array([box[a][1] for a in POSE_AXES])
     assert np.all(np.isfinite(reference))
     pose = reference[..., 0:6]
-    assert np.all(pose >= LOWER), (pose.min(axis=tuple(range(pose.ndim - 1))), LOWER)
-    assert np.all(pose <= UPPER), (pose.max(axis=tuple(range(pose.ndim - 1))), UPPER)
+    assert np.all(pose >= lower), (pose.min(axis=tuple(range(pose.ndim - 1))), lower)
+    assert np.all(pose <= upper), (pose.max(axis=tuple(range(pose.ndim - 1))), upper)
+
+
+def assert_tilt_within_limits(params, tilt, tilt_rate):
+    rate, acceleration = tilt_rates(tilt, params.dt)
+    for i, axis in enumerate(("roll", "pitch")):
+        limits = getattr(params.tilt, axis)
+        assert np.abs(rate[:, i]).max() <= math.radians(limits.rate_limit_deg_s) * (1 + 1e-9)
+        assert np.abs(acceleration[:, i]).max() <= \
+            math.radians(limits.acceleration_limit_deg_s2) * (1 + 1e-6) + 1e-9
+        assert np.abs(tilt[:, i]).max() <= math.radians(limits.max_angle_deg) + 1e-12
+        np.testing.assert_allclose(tilt_rate[:, i], rate[:, i], atol=1e-9)
 
 
 @given(motion=vehicle_motion())
@@ -39,16 +53,30 @@ def test_reference_stays_inside_the_prescribed_workspace(motion):
 @given(motion=vehicle_motion())
 def test_tilt_rate_and_acceleration_stay_below_the_perception_threshold(motion):
     out = run_batch(PARAMS, motion)
-    rate, acceleration = tilt_rates(out.tilt[0], PARAMS.dt)
-    for i, axis in enumerate(("roll", "pitch")):
-        limits = getattr(PARAMS.tilt, axis)
-        assert np.abs(rate[:, i]).max() <= math.radians(limits.rate_limit_deg_s) * (1 + 1e-9)
-        assert np.abs(acceleration[:, i]).max() <= \
-            math.radians(limits.acceleration_limit_deg_s2) * (1 + 1e-6)
-        np.testing.assert_allclose(out.tilt_rate[0, :, i], rate[:, i], atol=1e-9)
+    assert_tilt_within_limits(PARAMS, out.tilt[0], out.tilt_rate[0])
 
 
-@settings(max_examples=15)
+@settings(max_examples=examples(30))
+@given(params=mca_params(), motion=vehicle_motion(max_seconds=10.0))
+def test_any_valid_parameters_keep_workspace_and_tilt_limits(params, motion):
+    """The guarantees hold for every parameter set validation accepts, not just the defaults."""
+    out = run_batch(params, motion)
+    assert_inside_workspace(out.platform_reference[0], params)
+    assert_tilt_within_limits(params, out.tilt[0], out.tilt_rate[0])
+
+
+@settings(max_examples=examples(10))
+@given(params=mca_params(), motion=vehicle_motion(max_seconds=5.0))
+def test_any_valid_parameters_wash_out_within_their_bound(params, motion):
+    bound = washout_time_bound(params)
+    rest = np.zeros((int(math.ceil(bound * params.sample_rate_hz)), 6))
+    last = run_batch(params, np.vstack([motion, rest])).platform_reference[0, -1]
+    neutral = np.array([0.0, 0.0, params.neutral.heave_mm * 1e-3])
+    assert np.all(np.abs(last[0:3] - neutral) <= 1e-3)
+    assert np.all(np.abs(last[3:6]) <= math.radians(0.05))
+
+
+@settings(max_examples=examples(15))
 @given(motion=vehicle_motion(max_seconds=10.0))
 def test_washout_returns_to_neutral_within_the_bound(motion):
     rest = np.zeros((int(math.ceil(WASHOUT_S * PARAMS.sample_rate_hz)), 6))
@@ -69,7 +97,7 @@ def test_washout_bound_is_not_vacuous():
     assert np.abs(out[-1, 5]) > math.radians(1.0)
 
 
-@settings(max_examples=5)
+@settings(max_examples=examples(5))
 @given(motion=vehicle_motion(max_seconds=6.0))
 def test_diagram_and_batch_twin_agree(motion):
     run = simulate_mca(PARAMS, motion)
@@ -78,7 +106,7 @@ def test_diagram_and_batch_twin_agree(motion):
     np.testing.assert_allclose(run.tilt, out.tilt[0], atol=1e-9)
 
 
-@settings(max_examples=5)
+@settings(max_examples=examples(5))
 @given(motion=vehicle_motion(max_seconds=6.0))
 def test_diagram_reference_stays_inside_the_workspace(motion):
     assert_inside_workspace(simulate_mca(PARAMS, motion).platform_reference)

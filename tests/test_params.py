@@ -55,8 +55,16 @@ def _load(tmp_path, text):
     ("workspace:\n  roll_deg: [5.0, -5.0]\n", 2, "workspace.roll_deg", "min < max"),
     ("scaling:\n  yaw:\n    hard_min: 2.0\n    hard_max: 1.0\n", 3, "scaling.yaw.hard_min",
      "below hard_max"),
-    ("rotational:\n  roll:\n    highpass_poles_rad_s: [1.0e-13, 2.0]\n", 3,
+    ("rotational:\n  roll:\n    highpass_poles_rad_s: [1.0e-17, 2.0]\n", 3,
      "rotational.roll.highpass_poles_rad_s", "not stable"),
+    ("tilt:\n  roll:\n    lowpass_poles_rad_s: [0.005, 2.0, 2.0]\n", 3,
+     "tilt.roll.lowpass_poles_rad_s[0]", "would not wash out"),
+    ("scaling:\n  surge:\n    knee_min: 1.0\n", 3, "scaling.surge.knee_min", "contain 0"),
+    ("scaling:\n  sway:\n    gain: 1.0e+300\n", 3, "scaling.sway.gain", "exceeds"),
+    ("workspace:\n  pitch_deg: [-120.0, 120.0]\n", 2, "workspace.pitch_deg", "45"),
+    ("rotational:\n  yaw:\n    return_gain_1_s: 100.0\n", 3,
+     "rotational.yaw.return_gain_1_s", "rings"),
+    ("{[a]: 1}\n", 1, "<root>", "plain name"),
     ("sample_rate_hz: 10\n", 1, "translational.surge.highpass_poles_rad_s", None),
     ("tilt:\n  pitch:\n    max_angle_deg: 7.5\n", 3, "tilt.pitch.max_angle_deg", "no room"),
     ("scaling:\n  roll:\n    mode: cubic\n", 3, "scaling.roll.mode", "one of"),
@@ -65,7 +73,8 @@ def _load(tmp_path, text):
     ("translational:\n  surge:\n    velocity_limit_m_s: abc\n", 3,
      "translational.surge.velocity_limit_m_s", "not a number"),
 ], ids=["unknown-key", "negative-cutoff", "min>max", "hard-min>max", "unstable-discrete",
-        "above-nyquist", "tilt-budget", "bad-mode", "bad-bool", "neutral-outside", "not-number"])
+        "too-slow", "zero-not-inside", "huge-gain", "gimbal-lock", "ringing-follower",
+        "non-scalar-key", "above-nyquist", "tilt-budget", "bad-mode", "bad-bool", "neutral-outside", "not-number"])
 def test_bad_parameter_file_is_refused_naming_line_and_field(tmp_path, text, line, field,
                                                              reason):
     if field == "translational.surge.highpass_poles_rad_s":

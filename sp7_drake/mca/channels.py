@@ -223,6 +223,20 @@ def tilt_angles(f_x: float, f_y: float, exact: bool):
 
 
 @njit(cache=True)
+def braking_speed(distance: float, acceleration_limit: float, dt: float) -> float:
+    """Highest speed v [rad/s] from which braking by acceleration_limit * dt per step stops
+    within distance [rad], the step at v included: dt * sum_j max(v - j a dt, 0) <= distance.
+
+    That sum is piecewise linear in v; n is the number of further braking steps. For a
+    distance below one step (a dt^2) this is distance / dt: land on the target, stop next.
+    """
+    step = acceleration_limit * dt
+    n = max(math.ceil(math.sqrt(0.25 + 2.0 * distance / (step * dt)) - 1.5), 0)
+    v = (distance / dt + step * n * (n + 1) / 2.0) / (n + 1)
+    return min(max(v, n * step), (n + 1) * step)
+
+
+@njit(cache=True)
 def rate_limited_follower(target, angle_prev, rate_prev, rate_limit, acceleration_limit, dt):
     """Move angle toward target with |rate| <= rate_limit and |acceleration| <=
     acceleration_limit at every sample, braking in time so that a target inside the
@@ -232,16 +246,7 @@ def rate_limited_follower(target, angle_prev, rate_prev, rate_limit, acceleratio
     and (rate - rate_prev) / dt. Returns (angle, rate).
     """
     error = target - angle_prev
-    distance = abs(error)
-    half_step = 0.5 * acceleration_limit * dt
-    # Highest speed from which braking at acceleration_limit, one step of dt at a time,
-    # stops within `distance`: v^2 / (2 a) + v dt / 2 <= distance - a dt^2 / 8. The a dt^2 / 8
-    # covers the gap between that closed form and the exact sum of the discrete steps, so a
-    # target inside the limits (and so the limits themselves) is never overshot.
-    usable = max(distance - 0.25 * half_step * dt, 0.0)
-    braking_speed = math.sqrt(half_step * half_step + 2.0 * acceleration_limit * usable) \
-        - half_step
-    speed = min(braking_speed, rate_limit, distance / dt)
+    speed = min(braking_speed(abs(error), acceleration_limit, dt), rate_limit)
     desired = speed if error >= 0.0 else -speed
     change = clamp(desired - rate_prev, -acceleration_limit * dt, acceleration_limit * dt)
     rate = clamp(rate_prev + change, -rate_limit, rate_limit)

@@ -73,11 +73,6 @@ def continuous_lowpass(poles_rad_s) -> tuple[np.ndarray, np.ndarray]:
     return np.array([np.prod(poles)]), np.poly(-poles)
 
 
-def discrete_pole_radius(a: np.ndarray) -> float:
-    """Largest |z| of the denominator's roots; < 1 means stable."""
-    return float(np.max(np.abs(np.roots(a))))
-
-
 def nyquist_rad_s(fs_hz: float) -> float:
     """Nyquist frequency [rad/s]."""
     return np.pi * fs_hz

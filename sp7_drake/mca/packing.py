@@ -28,7 +28,7 @@ class PackedMca(NamedTuple):
     translational: TranslationalArrays
     rotational: RotationalArrays
     tilt: TiltArrays
-    combiner_d: np.ndarray   # (12, 16)
+    combiner_d: np.ndarray   # (12, 52)
     combiner_y0: np.ndarray  # (N, 12)
 
     @property

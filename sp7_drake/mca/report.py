@@ -44,7 +44,7 @@ def write_report(folder: pathlib.Path, params: ClassicalMcaParams, run: McaRun, 
     np.savetxt(folder / "reference.csv", reference_table(run), delimiter=",",
                header=",".join(REFERENCE_COLUMNS), comments="", fmt="%.9g")
     summary = run_summary(params, run, source, extra)
-    (folder / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
     for name, fig in figures(params, run, f"Classical MCA: {source}").items():
         fig.savefig(folder / name, dpi=110)
         plt.close(fig)

@@ -23,16 +23,14 @@ class McaRun:
     vehicle_motion: np.ndarray      # (K, 6) the input, SI, vehicle frame
     platform_reference: np.ndarray  # (K, 12) x y z [m], roll pitch yaw [rad], their rates
     tilt: np.ndarray                # (K, 2) tilt roll, pitch [rad]
+    sample_rate_hz: float           # MCA rate [Hz]
     build_time_s: float             # building the Diagram and Simulator [s]
     wall_time_s: float              # Simulator.AdvanceTo [s]
 
     @property
     def duration_s(self) -> float:
-        return float(len(self.t) / self.sample_rate_hz) if len(self.t) else 0.0
-
-    @property
-    def sample_rate_hz(self) -> float:
-        return float(1.0 / (self.t[1] - self.t[0])) if len(self.t) > 1 else float("nan")
+        """Simulated time: K sample periods [s]."""
+        return len(self.t) / self.sample_rate_hz
 
     @property
     def realtime_factor(self) -> float:
@@ -77,6 +75,10 @@ def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
     tilt = tilt_log.FindLog(context).data().T[1:k_count + 1]
     if reference.shape[0] != k_count:
         raise RuntimeError(f"logged {reference.shape[0]} samples, expected {k_count}")
+    if not (np.all(np.isfinite(reference)) and np.all(np.isfinite(tilt))):
+        raise RuntimeError("the MCA produced non-finite values (a bug: validated parameters "
+                           "and finite inputs must give finite outputs)")
     return McaRun(t=t0 + np.arange(k_count) * dt, vehicle_motion=u,
                   platform_reference=reference, tilt=tilt,
+                  sample_rate_hz=params.sample_rate_hz,
                   build_time_s=built - start, wall_time_s=done - built)

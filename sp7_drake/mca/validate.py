@@ -11,6 +11,15 @@ from sp7_drake.mca.params import (
     ClassicalMcaParams, box_si, neutral_position_m)
 
 _STABLE_RADIUS = 1.0 - 1e-9
+MIN_POLE_RAD_S = 0.01
+"""Slowest filter pole accepted [rad/s]: a 100 s time constant; slower never washes out
+within a session."""
+MAX_SCALED_INPUT = 1000.0
+"""Largest scaled input the limits may let through [m/s^2 or rad/s]."""
+MAX_TILT_BOX_DEG = 45.0
+"""Roll and pitch limits stay far from RollPitchYaw's gimbal lock at 90 deg."""
+MAX_FOLLOWER_GAIN_DT = 0.25
+"""return_gain * dt above this makes the follower's error ring (c = k dt / 2 > 0.17)."""
 
 
 def _finite(value) -> bool:
@@ -24,7 +33,7 @@ def _positive(problems, name, value, unit=""):
     return True
 
 
-def _check_filter(problems, name, poles, order, fs, design):
+def _check_filter(problems, name, poles, order, fs):
     if len(poles) != order:
         problems.append(Problem(name, f"needs {order} poles [rad/s], got {len(poles)}"))
         return
@@ -37,11 +46,18 @@ def _check_filter(problems, name, poles, order, fs, design):
             problems.append(Problem(f"{name}[{i}]", f"{pole} rad/s is not below the Nyquist "
                                     f"frequency {nyquist:.4g} rad/s of {fs} Hz"))
             return
-    _, a = design(poles, fs)
-    radius = filters.discrete_pole_radius(a)
+    # The bilinear map sends s = -p to z = (2 fs - p) / (2 fs + p): inside the unit circle
+    # for any p > 0 in exact arithmetic, but a pole too slow for the sample rate rounds
+    # onto z = 1 (an integrator that never washes out).
+    radius = max(abs((2 * fs - p) / (2 * fs + p)) for p in poles)
     if not radius < _STABLE_RADIUS:
         problems.append(Problem(name, f"the discrete filter is not stable at {fs} Hz "
                                 f"(pole radius {radius:.12f})"))
+    for i, pole in enumerate(poles):
+        if pole < MIN_POLE_RAD_S:
+            problems.append(Problem(f"{name}[{i}]", f"{pole} rad/s is slower than a "
+                                    f"{1 / MIN_POLE_RAD_S:g} s time constant (minimum "
+                                    f"{MIN_POLE_RAD_S} rad/s): the platform would not wash out"))
 
 
 def _check_interval(problems, name, interval):
@@ -74,6 +90,15 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
             if not (_finite(lo) and _finite(hi)) or not lo < hi:
                 problems.append(Problem(f"{name}.{low}_min", f"must be below {low}_max "
                                         f"({lo!r} >= {hi!r})"))
+            elif not lo <= 0.0 <= hi:
+                problems.append(Problem(f"{name}.{low}_min", f"[{low}_min, {low}_max] = "
+                                        f"[{lo!r}, {hi!r}] must contain 0, or a vehicle at rest "
+                                        "would be cued"))
+        if _finite(s.gain) and _finite(s.hard_min) and _finite(s.hard_max):
+            peak = s.gain * max(abs(s.hard_min), abs(s.hard_max))
+            if peak > MAX_SCALED_INPUT:
+                problems.append(Problem(f"{name}.gain", f"gain * max(|hard_min|, |hard_max|) = "
+                                        f"{peak:g} exceeds {MAX_SCALED_INPUT:g}"))
         if not _finite(s.knee_factor) or not 0.0 <= s.knee_factor <= 1.0:
             problems.append(Problem(f"{name}.knee_factor", f"must lie in [0, 1] (the scaling "
                                     f"must not decrease), got {s.knee_factor!r}"))
@@ -81,8 +106,7 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
     for axis in TRANSLATION_AXES:
         t = getattr(params.translational, axis)
         name = f"translational.{axis}"
-        _check_filter(problems, f"{name}.highpass_poles_rad_s", t.highpass_poles_rad_s, 3, fs,
-                      filters.highpass3_coefficients)
+        _check_filter(problems, f"{name}.highpass_poles_rad_s", t.highpass_poles_rad_s, 3, fs)
         _positive(problems, f"{name}.velocity_limit_m_s", t.velocity_limit_m_s, " m/s")
         _positive(problems, f"{name}.sigmoid_alpha_1_m", t.sigmoid_alpha_1_m, " 1/m")
         _check_return_gain(problems, f"{name}.return_gain_1_s", t.return_gain_1_s, fs)
@@ -90,8 +114,7 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
     for axis in ROTATION_AXES:
         r = getattr(params.rotational, axis)
         name = f"rotational.{axis}"
-        _check_filter(problems, f"{name}.highpass_poles_rad_s", r.highpass_poles_rad_s, 2, fs,
-                      filters.highpass2_coefficients)
+        _check_filter(problems, f"{name}.highpass_poles_rad_s", r.highpass_poles_rad_s, 2, fs)
         _positive(problems, f"{name}.rate_limit_rad_s", r.rate_limit_rad_s, " rad/s")
         _positive(problems, f"{name}.sigmoid_alpha_1_rad", r.sigmoid_alpha_1_rad, " 1/rad")
         _check_return_gain(problems, f"{name}.return_gain_1_s", r.return_gain_1_s, fs)
@@ -99,8 +122,7 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
     for axis in TILT_AXES:
         t = getattr(params.tilt, axis)
         name = f"tilt.{axis}"
-        _check_filter(problems, f"{name}.lowpass_poles_rad_s", t.lowpass_poles_rad_s, 3, fs,
-                      filters.lowpass3_coefficients)
+        _check_filter(problems, f"{name}.lowpass_poles_rad_s", t.lowpass_poles_rad_s, 3, fs)
         if not _finite(t.max_angle_deg) or t.max_angle_deg < 0.0:
             problems.append(Problem(f"{name}.max_angle_deg", f"must be >= 0 deg, "
                                     f"got {t.max_angle_deg!r}"))
@@ -121,13 +143,19 @@ def problems_of(params: ClassicalMcaParams) -> list[Problem]:
 
 
 def _check_return_gain(problems, name, gain, fs):
-    if _positive(problems, name, gain, " 1/s") and gain >= fs:
-        problems.append(Problem(name, f"must be below the sample rate ({fs} 1/s) for the "
-                                f"follower to be stable, got {gain}"))
+    if _positive(problems, name, gain, " 1/s") and gain / fs > MAX_FOLLOWER_GAIN_DT:
+        problems.append(Problem(name, f"must be at most {MAX_FOLLOWER_GAIN_DT} * sample rate "
+                                f"= {MAX_FOLLOWER_GAIN_DT * fs:g} 1/s, or the follower rings; "
+                                f"got {gain}"))
 
 
 def _check_box_use(problems, params):
     box = box_si(params.workspace)
+    for axis in TILT_AXES:
+        if max(abs(v) for v in box[axis]) > math.radians(MAX_TILT_BOX_DEG):
+            problems.append(Problem(f"workspace.{axis}_deg", f"must lie within "
+                                    f"±{MAX_TILT_BOX_DEG:g} deg (RollPitchYaw is singular at "
+                                    "90 deg pitch)"))
     if not all(-math.pi <= v <= math.pi for v in box["yaw"]):
         problems.append(Problem("workspace.yaw_deg", "must lie within [-180, 180] deg"))
     for axis, value in zip(TRANSLATION_AXES, neutral_position_m(params)):

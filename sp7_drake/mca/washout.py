@@ -6,7 +6,9 @@ the channel input to its position (angle), the position m samples later is bound
 U * sum_{j >= m} |h_j|. Once that tail is below the tolerance, the saturating follower
 rejoins the linear channel with time constant 1/return_gain from at most the box span; the
 tilt limiter returns from at most its angle budget within stop + cruise + stop at its rate
-and acceleration limits once the low-pass has decayed.
+and acceleration limits once the low-pass has decayed. The tolerances are split so that
+the pieces add up: position tol/2 (linear) + tol/2 (follower); angle tol/4 + tol/4 for the
+rotational channel and tol/2 for the tilt, which ends exactly on its (decayed) target.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from sp7_drake.mca.channels import scale_input
 from sp7_drake.mca.params import (
     INPUT_AXES, ROTATION_AXES, TILT_AXES, TRANSLATION_AXES, ClassicalMcaParams, box_si)
 
-_HORIZON_S = 2000.0
+_HORIZON_TIME_CONSTANTS = 60.0
 
 
 def _largest_scaled_input(params: ClassicalMcaParams, axis: str) -> float:
@@ -31,16 +33,17 @@ def _largest_scaled_input(params: ClassicalMcaParams, axis: str) -> float:
                for u in (s.hard_min, s.hard_max))
 
 
-def _tail_time(b: np.ndarray, a: np.ndarray, gain: float, tolerance: float, dt: float) -> float:
+def _tail_time(b: np.ndarray, a: np.ndarray, gain: float, tolerance: float, dt: float,
+               slowest_pole: float) -> float:
     """Smallest m * dt with gain * sum_{j >= m} |h_j| <= tolerance."""
-    n = int(_HORIZON_S / dt)
+    n = int(_HORIZON_TIME_CONSTANTS / slowest_pole / dt)
     impulse = np.zeros(n)
     impulse[0] = 1.0
     h = np.abs(signal.lfilter(b, a, impulse))
     tail = np.cumsum(h[::-1])[::-1]
     below = np.nonzero(gain * tail <= tolerance)[0]
     if below.size == 0:
-        raise ValueError(f"no washout within {_HORIZON_S} s")
+        raise ValueError(f"no washout within {n * dt:g} s")
     return below[0] * dt
 
 
@@ -70,7 +73,8 @@ def washout_time_bound(params: ClassicalMcaParams, position_tolerance_m: float =
         b, a = filters.highpass3_coefficients(t.highpass_poles_rad_s, fs)
         # HP3 then two trapezoid integrals; one (1 - z^-1) of b cancels each integrator.
         b_pos = b[0] * (dt / 2) ** 2 * np.polymul([1.0, -1.0], [1.0, 2.0, 1.0])
-        lin = _tail_time(b_pos, a, u_acc, position_tolerance_m / 2, dt)
+        lin = _tail_time(b_pos, a, u_acc, position_tolerance_m / 2, dt,
+                         min(t.highpass_poles_rad_s))
         span = box[axis][1] - box[axis][0]
         times.append(lin + _follower_time(span, t.return_gain_1_s, t.velocity_limit_m_s,
                                           position_tolerance_m / 2))
@@ -78,15 +82,17 @@ def washout_time_bound(params: ClassicalMcaParams, position_tolerance_m: float =
         r = getattr(params.rotational, axis)
         b, a = filters.highpass2_coefficients(r.highpass_poles_rad_s, fs)
         b_angle = b[0] * (dt / 2) * np.polymul([1.0, -1.0], [1.0, 1.0])
-        lin = _tail_time(b_angle, a, u_rate, angle_tolerance_rad / 2, dt)
+        lin = _tail_time(b_angle, a, u_rate, angle_tolerance_rad / 4, dt,
+                         min(r.highpass_poles_rad_s))
         span = box[axis][1] - box[axis][0]
         times.append(lin + _follower_time(span, r.return_gain_1_s, r.rate_limit_rad_s,
-                                          angle_tolerance_rad / 2))
+                                          angle_tolerance_rad / 4))
     for axis in TILT_AXES:
         t = getattr(params.tilt, axis)
         b, a = filters.lowpass3_coefficients(t.lowpass_poles_rad_s, fs)
         # The tilt target is asin(f / g) <= 1.1 f / g for the angles allowed here.
-        lp = _tail_time(b, a, 1.1 * u_acc / 9.80665, angle_tolerance_rad / 4, dt)
+        lp = _tail_time(b, a, 1.1 * u_acc / 9.80665, angle_tolerance_rad / 2, dt,
+                        min(t.lowpass_poles_rad_s))
         v = math.radians(t.rate_limit_deg_s)
         acc = math.radians(t.acceleration_limit_deg_s2)
         theta = math.radians(t.max_angle_deg)

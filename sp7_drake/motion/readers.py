@@ -34,6 +34,9 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
+
+from sp7_drake.motion.errors import MotionInputError
 from sp7_drake.motion.signal import MOTION_COLUMNS, RawMotion
 from sp7_drake.motion.table import read_table
 from sp7_drake.motion.xplane import XPLANE_SP7_COLUMNS, xplane_sp7_to_vehicle
@@ -56,9 +59,31 @@ def read_xplane_sp7_csv(path: str | os.PathLike) -> RawMotion:
     """
     table = read_table(path, XPLANE_SP7_COLUMNS, time_column="t_s")
     t = table.data[:, 0]
-    values = xplane_sp7_to_vehicle(t, accel_ogl=table.data[:, 1:4], pqr_deg_s=table.data[:, 4:7])
+    # The mapping integrates the rates and the accelerations over the whole file, so one
+    # absurd value would spoil every row: refuse it where it is.
+    limits = np.array([XPLANE_MAX_ACCEL] * 3 + [XPLANE_MAX_RATE_DEG_S] * 3)
+    bad = np.flatnonzero(np.any(np.abs(table.data[:, 1:]) > limits, axis=1))
+    if bad.size:
+        column = XPLANE_SP7_COLUMNS[1 + int(np.argmax(np.abs(table.data[bad[0], 1:]) > limits))]
+        raise MotionInputError(path, int(table.lines[bad[0]]),
+                               f"column {column!r} is beyond any vehicle's motion "
+                               f"(|accel| <= {XPLANE_MAX_ACCEL:g} m/s^2, "
+                               f"|rate| <= {XPLANE_MAX_RATE_DEG_S:g} deg/s)")
+    with np.errstate(over="ignore", invalid="ignore"):
+        values = xplane_sp7_to_vehicle(t, accel_ogl=table.data[:, 1:4],
+                                       pqr_deg_s=table.data[:, 4:7])
+    bad = np.flatnonzero(~np.all(np.isfinite(values), axis=1))
+    if bad.size:
+        raise MotionInputError(path, int(table.lines[bad[0]]),
+                               "the values overflow when converted to SI units and the "
+                               "vehicle frame")
     return RawMotion(t=t, values=values, source=os.fspath(path))
 
+
+XPLANE_MAX_ACCEL = 1000.0
+"""Largest acceleration accepted in an X-Plane recording [m/s^2] (about 100 g)."""
+XPLANE_MAX_RATE_DEG_S = 36000.0
+"""Largest angular rate accepted in an X-Plane recording [deg/s] (100 turns per second)."""
 
 READERS = {"native": read_native_csv, "xplane-sp7": read_xplane_sp7_csv}
 """Format name -> reader function."""

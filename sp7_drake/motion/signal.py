@@ -20,7 +20,12 @@ import math
 
 import numpy as np
 
+from sp7_drake.motion.errors import MotionInputError
+
 MOTION_COLUMNS = ("ax", "ay", "az", "wx", "wy", "wz")
+
+MAX_DURATION_S = 86400.0
+"""Longest input resample() accepts [s] (24 h; 10.8 M samples at 125 Hz)."""
 """Column order of ``values``: acceleration [m/s^2] along x, y, z of V, then
 angular velocity [rad/s] about x, y, z of V."""
 
@@ -157,6 +162,7 @@ def resample(raw: RawMotion, fs: float, max_gap_s: float = 0.1) -> MotionSignal:
 
     Raises:
         ValueError: fs or max_gap_s not positive, or fewer than 2 raw samples.
+        MotionInputError: the input spans more than MAX_DURATION_S.
     """
     fs = float(fs)
     max_gap_s = float(max_gap_s)
@@ -170,9 +176,13 @@ def resample(raw: RawMotion, fs: float, max_gap_s: float = 0.1) -> MotionSignal:
 
     t0 = t_raw[0]
     span = t_raw[-1] - t0
+    if not span <= MAX_DURATION_S:
+        raise MotionInputError(raw.source, None, f"spans {span:g} s; at most {MAX_DURATION_S:g} s "
+                               "(24 h) can be resampled")
     # The relative tolerance absorbs rounding in span * fs, so a grid point
     # that falls on the last raw time stamp is kept.
     n = int(math.floor(span * fs * (1.0 + 4.0 * np.finfo(float).eps))) + 1
+
     t = t0 + np.arange(n) / fs
 
     # Segment index i with t_raw[i] <= t < t_raw[i+1] (the last segment is closed).
