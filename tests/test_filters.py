@@ -77,7 +77,10 @@ def test_highpass_dc_gain_is_zero_and_lowpass_dc_gain_is_one(data):
         b, a = design(poles, fs)
         w = np.zeros(len(a) - 1)
         y = [iir_step(b, a, w, 1.0) for _ in range(steps)][-1]
-        assert y == pytest.approx(dc, abs=1e-9), (design.__name__, poles, fs)
+        # sum(a) is small and formed by cancellation: the DC gain carries a rounding error
+        # of order eps * sum|a| / sum(a) (1e-8 for three 1 rad/s poles at 250 Hz).
+        tolerance = max(1e-9, 1e-13 * np.sum(np.abs(a)) / np.sum(a))
+        assert y == pytest.approx(dc, abs=tolerance), (design.__name__, poles, fs)
 
 
 def test_printed_equation_2_2_numerator_is_wrong():
