@@ -27,26 +27,26 @@ def _check_poles(poles_rad_s, order: int, fs_hz: float) -> np.ndarray:
     return poles
 
 
+def _third_order_denominator(poles_rad_s, fs_hz: float) -> tuple[np.ndarray, float]:
+    """A, B, C, D of eqs. 2.2 / 2.6 (not yet divided by A) and k3."""
+    p1, p2, p3 = _check_poles(poles_rad_s, 3, fs_hz)
+    alpha, beta, gamma = p1 + p2 + p3, p1 * p2 + p2 * p3 + p3 * p1, p1 * p2 * p3
+    k1, k2, k3 = alpha / (2 * fs_hz), beta / (4 * fs_hz**2), gamma / (8 * fs_hz**3)
+    den = np.array([1 + k1 + k2 + k3, -3 - k1 + k2 + 3 * k3, 3 - k1 - k2 + 3 * k3,
+                    -1 + k1 - k2 + k3])
+    return den, k3
+
+
 def highpass3_coefficients(poles_rad_s, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     """H_f(s) = s^3 / ((s+a)(s+b)(s+c)) (eq. 1.7) -> discrete (b, a) (eq. 2.2, corrected)."""
-    a_h, b_h, c_h = _check_poles(poles_rad_s, 3, fs_hz)
-    alpha, beta, gamma = a_h + b_h + c_h, a_h * b_h + b_h * c_h + c_h * a_h, a_h * b_h * c_h
-    k1, k2, k3 = alpha / (2 * fs_hz), beta / (4 * fs_hz**2), gamma / (8 * fs_hz**3)
-    big_a = 1 + k1 + k2 + k3
-    den = np.array([big_a, -3 - k1 + k2 + 3 * k3, 3 - k1 - k2 + 3 * k3, -1 + k1 - k2 + k3])
-    num = np.array([1.0, -3.0, 3.0, -1.0])
-    return num / big_a, den / big_a
+    den, _ = _third_order_denominator(poles_rad_s, fs_hz)
+    return np.array([1.0, -3.0, 3.0, -1.0]) / den[0], den / den[0]
 
 
 def lowpass3_coefficients(poles_rad_s, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
     """L_f(s) = abc / ((s+a)(s+b)(s+c)) (eq. 1.9) -> discrete (b, a) (eq. 2.6, corrected)."""
-    a_l, b_l, c_l = _check_poles(poles_rad_s, 3, fs_hz)
-    alpha, beta, gamma = a_l + b_l + c_l, a_l * b_l + b_l * c_l + c_l * a_l, a_l * b_l * c_l
-    k1, k2, k3 = alpha / (2 * fs_hz), beta / (4 * fs_hz**2), gamma / (8 * fs_hz**3)
-    big_a = 1 + k1 + k2 + k3
-    den = np.array([big_a, -3 - k1 + k2 + 3 * k3, 3 - k1 - k2 + 3 * k3, -1 + k1 - k2 + k3])
-    num = k3 * np.array([1.0, 3.0, 3.0, 1.0])
-    return num / big_a, den / big_a
+    den, k3 = _third_order_denominator(poles_rad_s, fs_hz)
+    return k3 * np.array([1.0, 3.0, 3.0, 1.0]) / den[0], den / den[0]
 
 
 def highpass2_coefficients(poles_rad_s, fs_hz: float) -> tuple[np.ndarray, np.ndarray]:
