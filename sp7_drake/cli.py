@@ -57,6 +57,25 @@ def _parser() -> argparse.ArgumentParser:
     mca.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
                      help="folder for reference.csv, summary.json and the figures")
 
+    for name, what, columns_in, columns_out in (
+            ("ik", "inverse kinematics: platform poses -> joint angles",
+             "t,x,y,z,roll,pitch,yaw (s, m, rad; Drake RollPitchYaw of the seat)",
+             "t,crank_0,...,crank_5,seat_yaw (s, rad)"),
+            ("fk", "forward kinematics: joint angles -> platform poses",
+             "t,crank_0,...,crank_5,seat_yaw (s, rad)",
+             "t,x,y,z,roll,pitch,yaw (s, m, rad)")):
+        p = sub.add_parser(name, help=what, description=f"{what[0].upper()}{what[1:]} of the "
+                           "SP7 hexapod and its seat-yaw axis. The hexapod carries x, y, z, roll, "
+                           "pitch (its own yaw 0); the seat joint carries yaw.",
+                           epilog=f"input columns: {columns_in}\noutput columns: {columns_out}\n"
+                                  "A row that cannot be solved is an error naming its line "
+                                  "(exit 2, nothing written).",
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.add_argument("input", type=pathlib.Path, metavar="INPUT.csv")
+        p.add_argument("--out", type=pathlib.Path, required=True, metavar="OUTPUT.csv")
+        p.add_argument("--geometry", type=pathlib.Path, metavar="FILE",
+                       help="mechanism geometry YAML (default: diagrams/sp7_geometry.yaml values)")
+
     sub.add_parser("scenarios", help="list the built-in scenarios",
                    description="List the built-in synthetic vehicle motions for `sp7 mca "
                                "--scenario NAME`, with their duration [s].")
@@ -123,6 +142,32 @@ def _run_mca(args) -> int:
     return 0
 
 
+def _geometry(path):
+    from sp7_drake.mechanism.geometry import Sp7Geometry
+    from sp7_drake.mechanism.loading import load_geometry
+
+    return load_geometry(path) if path is not None else Sp7Geometry()
+
+
+def _run_ik(args) -> int:
+    from sp7_drake.mechanism.geometry import leg_vectors
+    from sp7_drake.mechanism.joint_io import poses_to_joints
+
+    rows = poses_to_joints(leg_vectors(_geometry(args.geometry)), args.input, args.out)
+    print(f"wrote {args.out}: {rows} rows of joint angles")
+    return 0
+
+
+def _run_fk(args) -> int:
+    from sp7_drake.mechanism.geometry import leg_vectors
+    from sp7_drake.mechanism.joint_io import joints_to_poses
+
+    geometry = _geometry(args.geometry)
+    rows = joints_to_poses(leg_vectors(geometry), args.input, args.out, geometry.home_height_m)
+    print(f"wrote {args.out}: {rows} rows of poses")
+    return 0
+
+
 def _run_scenarios(_args) -> int:
     from sp7_drake.motion.scenarios import list_scenarios
 
@@ -140,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "mca":
         _check_mca_args(parser, args)
-    handlers = {"mca": _run_mca, "scenarios": _run_scenarios}
+    handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk}
     try:
         return handlers[args.command](args)
     except (MotionInputError, ParameterError) as e:

@@ -26,3 +26,20 @@ def staged_output(out_dir: str | pathlib.Path) -> Iterator[pathlib.Path]:
             os.replace(item, out_dir / item.name)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def staged_file(path: str | pathlib.Path) -> Iterator[pathlib.Path]:
+    """Yield a temporary path next to path; on success it replaces path, on any exception
+    it is removed and path is left as it was."""
+    path = pathlib.Path(path)
+    parent = path.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    handle, name = tempfile.mkstemp(prefix=f".{path.name}.", dir=parent)
+    os.close(handle)
+    stage = pathlib.Path(name)
+    try:
+        yield stage
+        os.replace(stage, path)
+    finally:
+        stage.unlink(missing_ok=True)

@@ -103,3 +103,14 @@ def mca_params(draw) -> ClassicalMcaParams:
         t.acceleration_limit_deg_s2 = draw(st.floats(0.01, 1e4))
     assume(not problems_of(p))
     return p
+
+
+PRESCRIBED_LOWER = (-0.050, -0.055, 0.396, -math.radians(5), -math.radians(7), -math.pi)
+PRESCRIBED_UPPER = (0.050, 0.055, 0.451, math.radians(5), math.radians(7), math.pi)
+
+
+@st.composite
+def prescribed_pose(draw) -> np.ndarray:
+    """A task pose (x, y, z, roll, pitch, yaw) inside the prescribed box (Table 2.1)."""
+    return np.array([draw(st.floats(lo, hi)) for lo, hi in
+                     zip(PRESCRIBED_LOWER, PRESCRIBED_UPPER)])

@@ -128,3 +128,31 @@ def test_unusable_arguments_exit_2_without_traceback_or_output(tmp_path, case):
     assert result.returncode == 2, result.stderr
     assert expect in result.stderr and "Traceback" not in result.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_ik_then_fk_round_trips_and_an_unreachable_pose_names_line_and_leg(tmp_path):
+    poses = tmp_path / "poses.csv"
+    poses.write_text("t,x,y,z,roll,pitch,yaw\n0,0,0,0.4235,0,0,0\n"
+                     "0.1,0.02,-0.01,0.43,0.05,-0.08,1.0\n")
+    assert sp7("ik", poses, "--out", tmp_path / "j.csv").returncode == 0
+    assert sp7("fk", tmp_path / "j.csv", "--out", tmp_path / "p.csv").returncode == 0
+    header = (tmp_path / "j.csv").read_text().splitlines()[0]
+    assert header == "t,crank_0,crank_1,crank_2,crank_3,crank_4,crank_5,seat_yaw"
+    back = np.loadtxt(tmp_path / "p.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(back, np.loadtxt(poses, delimiter=",", skiprows=1), atol=1e-9)
+    bad = tmp_path / "bad.csv"
+    bad.write_text(poses.read_text() + "0.2,0,0,0.9,0,0,0\n")
+    result = sp7("ik", bad, "--out", tmp_path / "never.csv")
+    assert result.returncode == 2
+    assert f"{bad}:4: pose not reachable: leg 0" in result.stderr
+    assert not (tmp_path / "never.csv").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_fk_of_impossible_angles_exits_2_naming_the_line(tmp_path):
+    joints = tmp_path / "j.csv"
+    joints.write_text("t,crank_0,crank_1,crank_2,crank_3,crank_4,crank_5,seat_yaw\n"
+                      "0,0,0,0,0,0,0,0\n0.1,1.5,-1.5,1.5,-1.5,1.5,-1.5,0\n")
+    result = sp7("fk", joints, "--out", tmp_path / "p.csv")
+    assert result.returncode == 2 and f"{joints}:3:" in result.stderr
+    assert not (tmp_path / "p.csv").exists()

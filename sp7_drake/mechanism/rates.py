@@ -1,0 +1,36 @@
+"""Joint rates from the platform reference's twist (the IK's velocity part)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from sp7_drake.mechanism.geometry import LegVectors
+from sp7_drake.mechanism.kinematics import angular_velocity_map, jacobians
+
+
+@njit(cache=True)
+def joint_rates(legs: LegVectors, pose: np.ndarray, twist: np.ndarray,
+                cranks: np.ndarray) -> np.ndarray:
+    """Joint rates (7) [rad/s] for task pose (6) moving with task rates twist (6) =
+    (vx, vy, vz [m/s], roll_rate, pitch_rate, yaw_rate [rad/s]) at crank angles (6).
+
+    The hexapod moves with v and w_W = E(roll, pitch, 0) (roll_rate, pitch_rate, 0); then
+    J_x [v; w] = diag(j_q) q_dot. The seat rate is the yaw rate.
+    """
+    hexapod = pose.copy()
+    hexapod[5] = 0.0
+    jx, jq = jacobians(legs, hexapod, cranks)
+    e = angular_velocity_map(pose[3], pose[4], 0.0)
+    xdot = np.empty(6)
+    for j in range(3):
+        xdot[j] = twist[j]
+        xdot[3 + j] = e[j, 0] * twist[3] + e[j, 1] * twist[4]
+    out = np.empty(7)
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += jx[i, j] * xdot[j]
+        out[i] = acc / jq[i]
+    out[6] = twist[5]
+    return out

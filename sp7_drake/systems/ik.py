@@ -1,0 +1,58 @@
+"""InverseKinematics: platform_reference (12) -> joint_command (14) + reachability (1).
+
+Discrete at the reference's rate. Each update solves the closed-form IK of the reference
+pose; when every leg is reachable within its crank limits the command becomes the 7 joint
+angles [rad] followed by their rates [rad/s] (from the Jacobians). Otherwise the last valid
+angles are held with zero rates and `reachability` holds a bit mask of the failing legs
+(bit i = leg i; 0 = reachable): NaN is never passed on.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from sp7_drake.mechanism.geometry import LegVectors
+from sp7_drake.mechanism.kinematics import REACHABLE, STATUS_TEXT, inverse_kinematics
+from sp7_drake.mechanism.rates import joint_rates
+
+
+def ik_command(legs: LegVectors, reference: np.ndarray, held: np.ndarray) -> tuple[np.ndarray, int]:
+    """(joint_command (14), failing-leg bit mask) for one platform_reference (12).
+
+    held (14): the previous command, returned (with zero rates) when a leg fails.
+    """
+    joints, status = inverse_kinematics(legs, reference[0:6])
+    failing = int(sum(1 << i for i in range(6) if status[0, i] != REACHABLE))
+    if failing:
+        out = held.copy()
+        out[7:] = 0.0
+        return out, failing
+    rates = joint_rates(legs, np.ascontiguousarray(reference[0:6]),
+                        np.ascontiguousarray(reference[6:12]), joints[0, :6].copy())
+    return np.concatenate([joints[0], rates]), 0
+
+
+class InverseKinematics(LeafSystem):
+    """Closed-form IK of the SP7 hexapod + seat yaw as a discrete Drake system."""
+
+    def __init__(self, legs: LegVectors, period_s: float, initial_pose: np.ndarray):
+        super().__init__()
+        self._legs = legs
+        joints, status = inverse_kinematics(legs, initial_pose)
+        if np.any(status != REACHABLE):
+            raise ValueError("initial pose is not reachable: " + ", ".join(
+                f"leg {i} {STATUS_TEXT[int(s)]}" for i, s in enumerate(status[0]) if s))
+        self._reference = self.DeclareVectorInputPort("platform_reference", 12)
+        command = self.DeclareDiscreteState(np.concatenate([joints[0], np.zeros(7)]))
+        reachability = self.DeclareDiscreteState(1)
+        self.DeclareStateOutputPort("joint_command", command)
+        self.DeclareStateOutputPort("reachability", reachability)
+        self._command, self._reachability = command, reachability
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+
+    def _update(self, context, discrete_state):
+        held = context.get_discrete_state(self._command).get_value()
+        command, failing = ik_command(self._legs, self._reference.Eval(context), held)
+        discrete_state.set_value(self._command, command)
+        discrete_state.set_value(self._reachability, [float(failing)])
