@@ -23,6 +23,9 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_mca.py
 	$(BIN)/python benchmarks/bench_batch.py
+	$(BIN)/python benchmarks/bench_kinematics.py
+	$(BIN)/python benchmarks/bench_workspace.py
+	$(BIN)/python benchmarks/bench_plant.py
 
 clean:
 	rm -rf $(VENV) outputs

@@ -76,6 +76,9 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--geometry", type=pathlib.Path, metavar="FILE",
                        help="mechanism geometry YAML (default: diagrams/sp7_geometry.yaml values)")
 
+    from sp7_drake.mechanism import workspace_cli
+    workspace_cli.add_parser(sub)
+
     sub.add_parser("scenarios", help="list the built-in scenarios",
                    description="List the built-in synthetic vehicle motions for `sp7 mca "
                                "--scenario NAME`, with their duration [s].")
@@ -185,7 +188,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "mca":
         _check_mca_args(parser, args)
-    handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk}
+    from sp7_drake.mechanism import workspace_cli
+
+    handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk,
+                "workspace": workspace_cli.run}
     try:
         return handlers[args.command](args)
     except (MotionInputError, ParameterError) as e:

@@ -25,3 +25,21 @@ def test_filter_response_matches_below_a_tenth_of_nyquist(tmp_path, params):
         assert r.max_db_error(0.1 * np.pi * params.sample_rate_hz) < 0.5, r.name
     module.main(["--out", str(tmp_path)])
     assert (tmp_path / "filter_response.png").stat().st_size > 10_000
+
+
+def test_scenario_workspace_use_stays_inside_the_box(tmp_path):
+    module = load("scenario_workspace_use")
+    module.main(["--out", str(tmp_path)])
+    rows = (tmp_path / "scenario_workspace_use.csv").read_text().splitlines()
+    assert rows[0].startswith("input,surge,sway,heave,roll,pitch,yaw")
+    assert len(rows) == 1 + 8  # seven scenarios and the X-Plane recording
+    for row in rows[1:]:
+        values = [float(v) for v in row.split(",")[1:]]
+        assert all(0.0 <= v <= 100.0 + 1e-6 for v in values[:6]), row
+        assert values[6] <= 3.0 + 1e-9 and values[7] <= 0.3 + 1e-6, row
+
+
+def test_geometry_synthesis_short_run(tmp_path):
+    module = load("geometry_synthesis")
+    module.main(["--out", str(tmp_path), "--samples", "8", "--iterations", "2"])
+    assert any(p.suffix == ".png" for p in tmp_path.iterdir())

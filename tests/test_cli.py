@@ -156,3 +156,14 @@ def test_fk_of_impossible_angles_exits_2_naming_the_line(tmp_path):
     result = sp7("fk", joints, "--out", tmp_path / "p.csv")
     assert result.returncode == 2 and f"{joints}:3:" in result.stderr
     assert not (tmp_path / "p.csv").exists()
+
+
+def test_workspace_check_through_the_command(tmp_path):
+    result = sp7("workspace", "--check", "--out", tmp_path / "ws")
+    assert result.returncode == 0, result.stderr
+    assert "certificate proved" in result.stdout
+    report = json.loads((tmp_path / "ws" / "workspace.json").read_text())
+    assert report["ok"] is True and report["certificate"]["proved"] is True
+    assert report["samples"]["out_of_reach"] == 0 and report["paths"]["ok"] is True
+    for name in ("envelope.png", "margins.png"):
+        assert (tmp_path / "ws" / name).stat().st_size > 10_000
