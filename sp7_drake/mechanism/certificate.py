@@ -66,7 +66,7 @@ from numba import njit, prange
 
 from sp7_drake.mechanism.geometry import LegVectors
 from sp7_drake.mechanism.kinematics import (OUT_OF_REACH, anchors_in_world, hexapod_ik,
-                                            singularity_measures)
+                                            leg_equation, singularity_measures)
 from sp7_drake.mechanism.workspace import Box, Margins
 
 FLOAT_SLACK = 1e-9
@@ -86,12 +86,7 @@ def transmission_squared(legs: LegVectors, pose: np.ndarray, out: np.ndarray) ->
     p = anchors_in_world(legs, pose)
     a, s = legs.crank, legs.rod
     for i in range(6):
-        dx = p[i, 0] - legs.base_points[i, 0]
-        dy = p[i, 1] - legs.base_points[i, 1]
-        dz = p[i, 2] - legs.base_points[i, 2]
-        big_l = dx * dx + dy * dy + dz * dz + a * a - s * s
-        big_m = 2.0 * a * dz
-        big_n = 2.0 * a * (legs.arm_directions[i, 0] * dx + legs.arm_directions[i, 1] * dy)
+        big_l, big_m, big_n = leg_equation(legs, p, i)
         out[i] = (big_m * big_m + big_n * big_n - big_l * big_l) / (4.0 * a * a * s * s)
 
 

@@ -66,18 +66,25 @@ def crank_tip(legs: LegVectors, i: int, q: float) -> np.ndarray:
 
 
 @njit(cache=True)
+def leg_equation(legs: LegVectors, anchors: np.ndarray, i: int):
+    """(L, M, N) of leg i's loop equation N cos q + M sin q = L for anchors (6, 3) in W."""
+    a, s = legs.crank, legs.rod
+    dx = anchors[i, 0] - legs.base_points[i, 0]
+    dy = anchors[i, 1] - legs.base_points[i, 1]
+    dz = anchors[i, 2] - legs.base_points[i, 2]
+    big_l = dx * dx + dy * dy + dz * dz + a * a - s * s
+    big_m = 2.0 * a * dz
+    big_n = 2.0 * a * (legs.arm_directions[i, 0] * dx + legs.arm_directions[i, 1] * dy)
+    return big_l, big_m, big_n
+
+
+@njit(cache=True)
 def hexapod_ik(legs: LegVectors, pose: np.ndarray, angles: np.ndarray,
                status: np.ndarray) -> None:
     """Crank angles (6) and per-leg status (6) for a hexapod pose, in place."""
     p = anchors_in_world(legs, pose)
-    a, s = legs.crank, legs.rod
     for i in range(6):
-        dx = p[i, 0] - legs.base_points[i, 0]
-        dy = p[i, 1] - legs.base_points[i, 1]
-        dz = p[i, 2] - legs.base_points[i, 2]
-        big_l = dx * dx + dy * dy + dz * dz + a * a - s * s
-        big_m = 2.0 * a * dz
-        big_n = 2.0 * a * (legs.arm_directions[i, 0] * dx + legs.arm_directions[i, 1] * dy)
+        big_l, big_m, big_n = leg_equation(legs, p, i)
         rho = math.sqrt(big_m * big_m + big_n * big_n)
         if not abs(big_l) <= rho:
             angles[i] = math.nan
