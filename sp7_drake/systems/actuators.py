@@ -1,0 +1,203 @@
+"""JointDrives: joint_command (14) + joint_state (14) -> actuation (7) + drive_state (28).
+
+The seven drives of SP7 (crank_0..5, seat_yaw), each a digital PID position loop driving a
+PWM bridge, a DC motor and a gearbox, discrete at the controller rate. One period k:
+
+    v_r   = clip(v_t, +-v_lim)                 (target-rate feedforward, 0 if switched off)
+    e     = q_t - q,   e_d = v_r - v           (derivative on error; the reference rate is the
+                                                IK's analytic rate, so a target step gives
+                                                no derivative kick; v is the measured rate)
+    tau_d = kp e + ki I + kd e_d               (output-side demand [N m])
+    i_d   = clip(tau_d / (eta N Kt), +-i_max)  (i_max = tau_lim / (eta N Kt): current limit)
+    u_cmd = R i_d + Ke N v                     (PWM voltage with back-EMF compensation)
+    u     = clip(u_cmd, +-u_max),  u_max = min(supply, Ke N v_lim)
+    i     = clip((u - Ke N v) / R, +-i_max)    (motor current at the measured speed)
+    tau   = clip(eta N Kt i - b v, +-tau_lim)  (gearbox output minus viscous friction)
+    I    += e dt   unless the demand saturated (voltage or current) and e pushes further
+                   into the saturation (conditional integration); |ki I| <= tau_lim.
+
+tau is held (zero-order hold) until the next period. The electrical time constant L/R of
+such a motor is ~1 ms (L ~ 0.15 mH, R ~ 0.15 ohm), below the 2 ms controller period and
+~50x below the mechanical time constant, and the PWM (tens of kHz) is averaged: the current
+is taken as settled within each period, i = (u - Ke N v) / R.
+
+Speed limit: the target rate is clipped to v_lim, and the PWM voltage to Ke N v_lim (the
+motor's no-load speed then equals the speed limit: back-EMF removes the driving current as
+the joint approaches v_lim, only an external load can push it further).
+
+The gearbox's reflected rotor inertia N^2 J_r is not in this torque: Drake adds it to the
+mass matrix through the JointActuator's rotor inertia and gear ratio (set_reflected_inertia).
+
+drive_state (28): PWM voltage u (7) [V], motor current i (7) [A], saturation flags (7; bit 0
+voltage, bit 1 current/torque, bit 2 speed), integrator I (7) [rad s].
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import Context, LeafSystem
+
+from sp7_drake.mechanism.plant import ACTUATED_JOINTS
+from sp7_drake.systems.actuator_params import ActuatorParams, DriveParams, problems_of
+
+JOINTS = len(ACTUATED_JOINTS)
+DRIVE_STATE = 4 * JOINTS
+SATURATED_VOLTAGE, SATURATED_CURRENT, SATURATED_SPEED = 1, 2, 4
+
+
+class DriveArrays(NamedTuple):
+    """The parameters as arrays (7,) in ACTUATED_JOINTS order, and the period dt [s]."""
+
+    kp: np.ndarray
+    ki: np.ndarray
+    kd: np.ndarray
+    feedforward: np.ndarray   # 1.0 = the target rate feeds the derivative term, 0.0 = not
+    gear: np.ndarray
+    efficiency: np.ndarray
+    kt: np.ndarray
+    ke: np.ndarray
+    resistance: np.ndarray
+    voltage_max: np.ndarray   # min(supply, Ke N v_lim)
+    friction: np.ndarray
+    torque_limit: np.ndarray
+    speed_limit: np.ndarray
+    dt: float
+
+
+def drive_arrays(params: ActuatorParams) -> DriveArrays:
+    """ActuatorParams -> DriveArrays (six crank drives, then the seat; fault applied)."""
+    problems = problems_of(params)
+    if problems:
+        raise ValueError("; ".join(f"{p.field}: {p.reason}" for p in problems))
+    drives: list[DriveParams] = [params.crank] * (JOINTS - 1) + [params.seat]
+
+    def column(name: str) -> np.ndarray:
+        return np.array([float(getattr(d, name)) for d in drives])
+
+    kp, kd, feedforward = column("kp"), column("kd"), np.ones(JOINTS)
+    if params.seat_fault.enabled:
+        kp[-1] *= params.seat_fault.kp_factor
+        kd[-1] *= params.seat_fault.kd_factor
+        feedforward[-1] = 1.0 if params.seat_fault.rate_feedforward else 0.0
+    gear, ke = column("gear_ratio"), column("back_emf_v_s_rad")
+    return DriveArrays(
+        kp=kp, ki=column("ki"), kd=kd, feedforward=feedforward, gear=gear,
+        efficiency=column("efficiency"), kt=column("torque_constant_nm_a"), ke=ke,
+        resistance=column("resistance_ohm"),
+        voltage_max=np.minimum(column("supply_v"), ke * gear * column("speed_limit_rad_s")),
+        friction=column("viscous_friction_nm_s_rad"), torque_limit=column("torque_limit_nm"),
+        speed_limit=column("speed_limit_rad_s"), dt=1.0 / params.crank.controller_rate_hz)
+
+
+def drive_step(a: DriveArrays, integral: np.ndarray, q_target: np.ndarray,
+               v_target: np.ndarray, q: np.ndarray, v: np.ndarray):
+    """One controller period for all joints (arrays (7,) or (K, 7)).
+
+    Returns (torque [N m], new integral [rad s], voltage [V], current [A], flags).
+    """
+    v_ref = a.feedforward * np.clip(v_target, -a.speed_limit, a.speed_limit)
+    error = q_target - q
+    demand = a.kp * error + a.ki * integral + a.kd * (v_ref - v)
+    torque_per_amp = a.efficiency * a.gear * a.kt
+    current_max = a.torque_limit / torque_per_amp
+    current_demand = np.clip(demand / torque_per_amp, -current_max, current_max)
+    emf = a.ke * a.gear * v
+    voltage = np.clip(a.resistance * current_demand + emf, -a.voltage_max, a.voltage_max)
+    current = np.clip((voltage - emf) / a.resistance, -current_max, current_max)
+    torque = np.clip(torque_per_amp * current - a.friction * v, -a.torque_limit, a.torque_limit)
+
+    voltage_saturated = np.abs(a.resistance * current_demand + emf) >= a.voltage_max
+    current_saturated = np.abs(demand) >= a.torque_limit
+    speed_saturated = np.abs(v) >= a.speed_limit
+    saturated = voltage_saturated | current_saturated
+    pushing = np.sign(error) == np.sign(demand)
+    integrate = ~(saturated & pushing)
+    new_integral = integral + np.where(integrate, error * a.dt, 0.0)
+    bound = np.where(a.ki > 0.0, a.torque_limit / np.where(a.ki > 0.0, a.ki, 1.0), 0.0)
+    new_integral = np.clip(new_integral, -bound, bound)
+    flags = (SATURATED_VOLTAGE * voltage_saturated + SATURATED_CURRENT * current_saturated
+             + SATURATED_SPEED * speed_saturated).astype(float)
+    return torque, new_integral, voltage, current, flags
+
+
+class JointDrives(LeafSystem):
+    """The seven joint drives as one discrete Drake system (period 1 / controller_rate_hz).
+
+    Inputs: joint_command (14): target angles (7) [rad] then rates (7) [rad/s], the IK
+    system's output; joint_state (14): measured angles (7) then rates (7), order
+    crank_0..5, seat_yaw (joint_state_selector(plant) extracts them from the plant's state).
+    Outputs: actuation (7) [N m], the torque held since the last update; drive_state (28),
+    see the module docstring. State: the torque (7) and [u, i, flags, I] (28).
+    """
+
+    def __init__(self, params: ActuatorParams):
+        super().__init__()
+        self._arrays = drive_arrays(params)
+        self._command = self.DeclareVectorInputPort("joint_command", 2 * JOINTS)
+        self._state = self.DeclareVectorInputPort("joint_state", 2 * JOINTS)
+        self._torque = self.DeclareDiscreteState(JOINTS)
+        self._drive = self.DeclareDiscreteState(DRIVE_STATE)
+        self.DeclareStateOutputPort("actuation", self._torque)
+        self.DeclareStateOutputPort("drive_state", self._drive)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._arrays.dt, 0.0, self._update)
+
+    @property
+    def arrays(self) -> DriveArrays:
+        return self._arrays
+
+    def set_integral(self, context: Context, integral: np.ndarray) -> None:
+        """Presets the integrators (7,) [rad s], e.g. to holding_torques / ki at start."""
+        drive = context.get_mutable_discrete_state(self._drive).get_mutable_value()
+        drive[3 * JOINTS:] = integral
+
+    def set_torque(self, context: Context, torque: np.ndarray) -> None:
+        """Presets the held torque (7,) [N m] until the first update."""
+        context.get_mutable_discrete_state(self._torque).set_value(torque)
+
+    def _update(self, context, discrete_state):
+        command, state = self._command.Eval(context), self._state.Eval(context)
+        integral = context.get_discrete_state(self._drive).get_value()[3 * JOINTS:]
+        torque, integral, voltage, current, flags = drive_step(
+            self._arrays, integral, command[:JOINTS], command[JOINTS:], state[:JOINTS],
+            state[JOINTS:])
+        discrete_state.set_value(self._torque, torque)
+        discrete_state.set_value(self._drive, np.concatenate([voltage, current, flags,
+                                                              integral]))
+
+
+def actuation_order(plant: MultibodyPlant) -> list[str]:
+    """The joints of the plant's actuators in actuation-input order; raises ValueError unless
+    they are crank_0..5, seat_yaw."""
+    names = [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()]
+    if tuple(names) != ACTUATED_JOINTS:
+        raise ValueError(f"actuation order {names} is not {list(ACTUATED_JOINTS)}")
+    return names
+
+
+def joint_state_selector(plant: MultibodyPlant) -> np.ndarray:
+    """(14, num_multibody_states) 0/1 matrix: plant state [q; v] -> joint_state (the seven
+    actuated joints' angles then rates, crank_0..5, seat_yaw)."""
+    nq = plant.num_positions()
+    out = np.zeros((2 * JOINTS, plant.num_multibody_states()))
+    for row, name in enumerate(ACTUATED_JOINTS):
+        joint = plant.GetJointByName(name)
+        if joint.num_positions() != 1 or joint.num_velocities() != 1:
+            raise ValueError(f"joint {name} is not a one-dof joint")
+        out[row, joint.position_start()] = 1.0
+        out[JOINTS + row, nq + joint.velocity_start()] = 1.0
+    return out
+
+
+def set_reflected_inertia(plant: MultibodyPlant, plant_context: Context,
+                          params: ActuatorParams) -> None:
+    """Rotor inertia and gear ratio of each JointActuator in plant_context, so that Drake adds
+    N^2 J_r to the joint's diagonal of the mass matrix."""
+    actuation_order(plant)
+    for name in ACTUATED_JOINTS:
+        drive = params.seat if name == ACTUATED_JOINTS[-1] else params.crank
+        actuator = plant.GetJointActuatorByName(f"{name}_motor")
+        actuator.SetRotorInertia(plant_context, drive.rotor_inertia_kg_m2)
+        actuator.SetGearRatio(plant_context, drive.gear_ratio)
