@@ -77,7 +77,9 @@ def _parser() -> argparse.ArgumentParser:
                        help="mechanism geometry YAML (default: diagrams/sp7_geometry.yaml values)")
 
     from sp7_drake.mechanism import workspace_cli
+    from sp7_drake.twin import cli as twin_cli
     workspace_cli.add_parser(sub)
+    twin_cli.add_parser(sub)
 
     sub.add_parser("scenarios", help="list the built-in scenarios",
                    description="List the built-in synthetic vehicle motions for `sp7 mca "
@@ -189,9 +191,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "mca":
         _check_mca_args(parser, args)
     from sp7_drake.mechanism import workspace_cli
+    from sp7_drake.twin import cli as twin_cli
 
     handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk,
-                "workspace": workspace_cli.run}
+                "workspace": workspace_cli.run, "simulate": twin_cli.run}
     try:
         return handlers[args.command](args)
     except (MotionInputError, ParameterError) as e:
@@ -199,6 +202,11 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except OSError as e:
         print(f"error: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as e:
+        if args.command != "simulate":
+            raise
+        print(f"error: {e}", file=sys.stderr)  # an unusable --duration or scenario name
         return EXIT_BAD_INPUT
 
 

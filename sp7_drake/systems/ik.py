@@ -50,6 +50,8 @@ class InverseKinematics(LeafSystem):
         self.DeclareStateOutputPort("reachability", reachability)
         self._command, self._reachability = command, reachability
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        # Load the compiled kernels now, not in the first simulated step.
+        ik_command(legs, np.r_[initial_pose, np.zeros(6)], np.zeros(14))
 
     def _update(self, context, discrete_state):
         held = context.get_discrete_state(self._command).get_value()

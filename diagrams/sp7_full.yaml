@@ -1,0 +1,19 @@
+# The full SP7 digital twin for `sp7 simulate` (sp7_drake.twin.config.FullPipelineConfig):
+# vehicle motion -> classical MCA -> IK -> joint drives -> closed-loop 6RSS-R plant.
+# File fields are relative to this folder; "" means the built-in defaults of that part.
+source:
+  scenario: tunnel_pitch     # a built-in scenario (`sp7 scenarios`); a file below wins
+  file: ""                   # a vehicle-motion CSV instead
+  format: native             # native | xplane-sp7
+  max_gap_s: 0.1             # report input steps longer than this [s]
+mca_params: classical_mca.yaml
+geometry: sp7_geometry.yaml
+actuators: sp7_actuators.yaml
+sensors: sp7_sensors.yaml    # Vive model parameters (used by the sensor stage)
+plant:
+  time_step_s: 0.002         # discrete SAP step [s]: 2 ms for interactive use, 1 ms for accuracy
+  loop_model: massless_rods  # rods (rod bodies + ball constraints) | massless_rods (distance constraints)
+seed: 0                      # random seed of the sensor noise: a run repeats exactly
+duration_s: 0.0              # simulated time [s]; 0 = the whole input
+tail_s: 0.0                  # rest appended after the input [s]
+log_rate_hz: 125.0           # rate of every log [Hz]

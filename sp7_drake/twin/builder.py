@@ -1,0 +1,87 @@
+"""MakeSp7Twin: the whole chain as one Drake Diagram (builds, never simulates or serves).
+
+vehicle motion -> classical MCA -> IK -> joint drives (PID, PWM, motor, gearbox) -> the
+closed-loop 6RSS-R plant, with loggers on every stage. Optional Meshcat visualisation of the
+plant (the caller owns the Meshcat instance).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.geometry import Meshcat, MeshcatVisualizer
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    LogVectorOutput, MatrixGain, TrajectorySource, VectorLogSink)
+from pydrake.trajectories import PiecewisePolynomial
+
+from sp7_drake.mca.builder import MakeClassicalMca
+from sp7_drake.mca.params import ClassicalMcaParams, neutral_position_m
+from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
+from sp7_drake.mechanism.plant import PlantOptions, build_plant
+from sp7_drake.systems.actuator_params import ActuatorParams
+from sp7_drake.systems.actuators import JointDrives, joint_state_selector
+from sp7_drake.systems.ik import InverseKinematics
+
+
+@dataclasses.dataclass
+class TwinParts:
+    """Everything a simulation needs from the built twin."""
+
+    diagram: Diagram
+    plant: object
+    loggers: dict[str, VectorLogSink]
+    mca_params: ClassicalMcaParams
+    geometry: Sp7Geometry
+
+
+def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
+    """A zero-order hold of the samples (K, 6), centred on t_k = k dt."""
+    k_count = values.shape[0]
+    breaks = (np.arange(k_count + 1) - 0.5) * dt
+    return TrajectorySource(PiecewisePolynomial.ZeroOrderHold(
+        breaks, np.vstack([values, values[-1:]]).T))
+
+
+def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
+                geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
+                log_period_s: float, meshcat: Meshcat | None = None) -> TwinParts:
+    """The digital twin for one vehicle motion (K, 6) sampled at the MCA rate."""
+    builder = DiagramBuilder()
+    dt = 1.0 / mca_params.sample_rate_hz
+    source = builder.AddNamedSystem("vehicle_motion", motion_source(vehicle_motion, dt))
+    mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params))
+    neutral = np.r_[neutral_position_m(mca_params), 0.0, 0.0, 0.0]
+    ik = builder.AddNamedSystem("ik", InverseKinematics(leg_vectors(geometry), dt, neutral))
+    plant, scene_graph, _ = build_plant(builder, geometry, plant_options)
+    drives = builder.AddNamedSystem("joint_drives", JointDrives(actuators))
+    joint_state = builder.AddNamedSystem("joint_state", MatrixGain(joint_state_selector(plant)))
+
+    builder.Connect(source.get_output_port(), mca.GetInputPort("vehicle_motion"))
+    builder.Connect(mca.GetOutputPort("platform_reference"), ik.GetInputPort("platform_reference"))
+    builder.Connect(ik.GetOutputPort("joint_command"), drives.GetInputPort("joint_command"))
+    builder.Connect(plant.get_state_output_port(), joint_state.get_input_port())
+    builder.Connect(joint_state.get_output_port(), drives.GetInputPort("joint_state"))
+    builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
+    if meshcat is not None:
+        MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+
+    def log(port, name):
+        sink = LogVectorOutput(port, builder, log_period_s)
+        sink.set_name(f"log_{name}")
+        return sink
+
+    loggers = {
+        "vehicle_motion": log(source.get_output_port(), "vehicle_motion"),
+        "platform_reference": log(mca.GetOutputPort("platform_reference"), "platform_reference"),
+        "tilt": log(mca.GetOutputPort("tilt"), "tilt"),
+        "joint_command": log(ik.GetOutputPort("joint_command"), "joint_command"),
+        "reachability": log(ik.GetOutputPort("reachability"), "reachability"),
+        "joint_state": log(joint_state.get_output_port(), "joint_state"),
+        "actuation": log(drives.GetOutputPort("actuation"), "actuation"),
+        "plant_state": log(plant.get_state_output_port(), "plant_state"),
+    }
+    diagram = builder.Build()
+    diagram.set_name("sp7_twin")
+    return TwinParts(diagram, plant, loggers, mca_params, geometry)

@@ -1,0 +1,128 @@
+"""The files of `sp7 simulate`: reference.csv, platform.csv, joints.csv, summary.json, plots."""
+
+from __future__ import annotations
+
+import json
+import math
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sp7_drake.mca.params import ClassicalMcaParams  # noqa: E402
+from sp7_drake.mca.report import REFERENCE_COLUMNS  # noqa: E402
+from sp7_drake.mca.summary import POSE_AXES, summarize, workspace_use  # noqa: E402
+from sp7_drake.mechanism.joint_io import POSE_COLUMNS  # noqa: E402
+from sp7_drake.systems.actuator_params import ActuatorParams  # noqa: E402
+from sp7_drake.systems.actuators import drive_arrays  # noqa: E402
+from sp7_drake.twin.poses import tracking_errors  # noqa: E402
+from sp7_drake.twin.simulate import TwinRun  # noqa: E402
+
+JOINTS = tuple(f"crank_{i}" for i in range(6)) + ("seat_yaw",)
+JOINT_COLUMNS = (("t",) + tuple(f"{j}_target" for j in JOINTS) + tuple(f"{j}_target_rate" for j in JOINTS)
+                 + tuple(f"{j}" for j in JOINTS) + tuple(f"{j}_rate" for j in JOINTS)
+                 + tuple(f"{j}_torque" for j in JOINTS))
+
+
+def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: TwinRun) -> dict:
+    """summary.json's figures."""
+    position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
+    arrays = drive_arrays(actuators)
+    torque_peak = np.abs(run.actuation).max(axis=0)
+    speed_peak = np.abs(run.joint_state[:, 7:14]).max(axis=0)
+    true_use = workspace_use(params, run.platform_pose)
+    out = {
+        "duration_s": run.simulated_s,
+        "samples": int(len(run.t)),
+        "realtime_factor": run.realtime_factor,
+        "simulation_wall_time_s": run.wall_time_s,
+        "build_time_s": run.build_time_s,
+        "tracking_error": {
+            "position_rms_mm": 1e3 * float(np.sqrt(np.mean(position ** 2))),
+            "position_max_mm": 1e3 * float(position.max()),
+            "orientation_rms_deg": math.degrees(float(np.sqrt(np.mean(angle ** 2)))),
+            "orientation_max_deg": math.degrees(float(angle.max())),
+        },
+        "peak_true_workspace_use_percent": {a: float(true_use[:, j].max())
+                                            for j, a in enumerate(POSE_AXES)},
+        "joint_torque_peak_nm": dict(zip(JOINTS, torque_peak.tolist())),
+        "joint_torque_limit_nm": dict(zip(JOINTS, arrays.torque_limit.tolist())),
+        "joint_speed_peak_rad_s": dict(zip(JOINTS, speed_peak.tolist())),
+        "joint_speed_limit_rad_s": dict(zip(JOINTS, arrays.speed_limit.tolist())),
+        "limits_respected": bool(np.all(torque_peak <= arrays.torque_limit + 1e-9)
+                                 and np.all(speed_peak <= arrays.speed_limit)),
+        "unreachable_references": int(np.count_nonzero(run.reachability)),
+    }
+    reference = summarize(params, run.platform_reference, run.tilt)
+    out.update({f"reference_{k}" if k == "peak_workspace_use_percent" else k: v
+                for k, v in reference.items()})
+    return out
+
+
+def tracking_figure(run: TwinRun, title: str) -> plt.Figure:
+    """Reference against the plant's true pose per axis, and the tracking error."""
+    scale = (1e3, 1e3, 1e3, math.degrees(1), math.degrees(1), math.degrees(1))
+    labels = ("x [mm]", "y [mm]", "z [mm]", "roll [deg]", "pitch [deg]", "yaw [deg]")
+    fig, axes = plt.subplots(7, 1, figsize=(11, 14), sharex=True)
+    for j in range(6):
+        axes[j].plot(run.t, run.platform_reference[:, j] * scale[j], color="0.5", lw=1.6,
+                     label="reference (MCA)")
+        axes[j].plot(run.t, run.platform_pose[:, j] * scale[j], color="tab:blue", lw=1.0,
+                     ls="--", label="plant (true)")
+        axes[j].set_ylabel(labels[j])
+        axes[j].grid(alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
+    axes[6].plot(run.t, position * 1e3, color="tab:red", lw=1.0, label="position [mm]")
+    right = axes[6].twinx()
+    right.plot(run.t, np.degrees(angle), color="tab:purple", lw=1.0, label="orientation [deg]")
+    axes[6].set_ylabel("error [mm]", color="tab:red")
+    right.set_ylabel("error [deg]", color="tab:purple")
+    axes[6].set_xlabel("t [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def joints_figure(actuators: ActuatorParams, run: TwinRun, title: str) -> plt.Figure:
+    """Joint torques and speeds against their limits."""
+    arrays = drive_arrays(actuators)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
+    for j, name in enumerate(JOINTS):
+        top.plot(run.t, run.actuation[:, j], lw=0.9, label=name)
+        bottom.plot(run.t, run.joint_state[:, 7 + j], lw=0.9, label=name)
+    for ax, limit, unit in ((top, arrays.torque_limit, "torque [N m]"),
+                            (bottom, arrays.speed_limit, "speed [rad/s]")):
+        for value in sorted(set(limit.tolist())):
+            ax.axhline(value, color="tab:red", ls="--", lw=0.8)
+            ax.axhline(-value, color="tab:red", ls="--", lw=0.8)
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+    top.legend(ncol=7, fontsize=8, loc="upper right")
+    bottom.set_xlabel("t [s]")
+    fig.suptitle(title + " (red: limits)")
+    fig.tight_layout()
+    return fig
+
+
+def write_twin_report(folder: pathlib.Path, params: ClassicalMcaParams,
+                      actuators: ActuatorParams, run: TwinRun, source: str, extra: dict) -> dict:
+    """Write every file of the run into folder; return the summary."""
+    fmt = "%.9g"
+    np.savetxt(folder / "reference.csv", np.column_stack([run.t, run.platform_reference, run.tilt]),
+               delimiter=",", header=",".join(REFERENCE_COLUMNS), comments="", fmt=fmt)
+    np.savetxt(folder / "platform.csv", np.column_stack([run.t, run.platform_pose]),
+               delimiter=",", header=",".join(POSE_COLUMNS), comments="", fmt=fmt)
+    np.savetxt(folder / "joints.csv",
+               np.column_stack([run.t, run.joint_command, run.joint_state, run.actuation]),
+               delimiter=",", header=",".join(JOINT_COLUMNS), comments="", fmt=fmt)
+    summary = {"source": source, **twin_summary(params, actuators, run), **extra}
+    (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
+    for name, fig in (("tracking.png", tracking_figure(run, f"SP7 twin: {source}")),
+                      ("joints.png", joints_figure(actuators, run, f"SP7 twin: {source}"))):
+        fig.savefig(folder / name, dpi=110)
+        plt.close(fig)
+    return summary

@@ -1,0 +1,90 @@
+"""Run the digital twin: the library entry behind `sp7 simulate`."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from sp7_drake.mca.params import ClassicalMcaParams, neutral_position_m
+from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
+from sp7_drake.mechanism.kinematics import inverse_kinematics
+from sp7_drake.mechanism.plant import PlantOptions, holding_torques, set_joint_pose
+from sp7_drake.systems.actuator_params import ActuatorParams
+from sp7_drake.systems.actuators import drive_arrays, set_reflected_inertia
+from sp7_drake.twin.builder import MakeSp7Twin
+from sp7_drake.twin.poses import task_poses_from_states
+
+
+@dataclasses.dataclass(frozen=True)
+class TwinRun:
+    """Logs of one run, sampled every log period from t = 0."""
+
+    t: np.ndarray                   # (K,) s
+    vehicle_motion: np.ndarray      # (K, 6)
+    platform_reference: np.ndarray  # (K, 12)
+    tilt: np.ndarray                # (K, 2)
+    joint_command: np.ndarray       # (K, 14)
+    reachability: np.ndarray        # (K,) failing-leg bit mask
+    joint_state: np.ndarray         # (K, 14) measured angles and rates
+    actuation: np.ndarray           # (K, 7) N m
+    platform_pose: np.ndarray       # (K, 6) true task pose from the plant
+    simulated_s: float
+    wall_time_s: float
+    build_time_s: float
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.simulated_s / self.wall_time_s
+
+
+def initial_state(parts, actuators: ActuatorParams, context) -> None:
+    """The plant at rest at the MCA's neutral pose, the drives already holding it."""
+    plant = parts.plant
+    neutral = np.r_[neutral_position_m(parts.mca_params), 0.0, 0.0, 0.0]
+    joints, _ = inverse_kinematics(leg_vectors(parts.geometry), neutral)
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    set_joint_pose(plant, plant_context, neutral, joints[0])
+    set_reflected_inertia(plant, plant_context, actuators)
+    hold, _ = holding_torques(plant, plant_context)
+    drives = parts.diagram.GetSubsystemByName("joint_drives")
+    drives_context = drives.GetMyMutableContextFromRoot(context)
+    ki = drive_arrays(actuators).ki
+    drives.set_integral(drives_context, np.divide(hold, ki, out=np.zeros(7), where=ki > 0))
+    drives.set_torque(drives_context, hold)
+
+
+def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
+                  geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
+                  duration_s: float | None = None, log_rate_hz: float = 125.0,
+                  meshcat=None) -> TwinRun:
+    """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
+    the whole input)."""
+    start = time.perf_counter()
+    log_period = 1.0 / log_rate_hz
+    parts = MakeSp7Twin(vehicle_motion, mca_params, geometry, actuators, plant_options,
+                        log_period, meshcat)
+    context = parts.diagram.CreateDefaultContext()
+    initial_state(parts, actuators, context)
+    simulator = Simulator(parts.diagram, context)
+    simulator.Initialize()
+    built = time.perf_counter()
+    duration = duration_s if duration_s is not None else \
+        vehicle_motion.shape[0] / mca_params.sample_rate_hz
+    simulator.AdvanceTo(duration)
+    done = time.perf_counter()
+
+    def data(name):
+        log = parts.loggers[name].FindLog(context)
+        return log.sample_times(), log.data().T
+
+    t, states = data("plant_state")
+    logs = {name: data(name)[1] for name in parts.loggers}
+    return TwinRun(
+        t=t, vehicle_motion=logs["vehicle_motion"], platform_reference=logs["platform_reference"],
+        tilt=logs["tilt"], joint_command=logs["joint_command"],
+        reachability=logs["reachability"][:, 0], joint_state=logs["joint_state"],
+        actuation=logs["actuation"], platform_pose=task_poses_from_states(parts.plant, states),
+        simulated_s=duration, wall_time_s=done - built, build_time_s=built - start)

@@ -1,0 +1,75 @@
+"""The digital twin: pipeline description, a short closed-loop run, `sp7 simulate`."""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sp7_drake.config import ParameterError
+from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mechanism.geometry import Sp7Geometry
+from sp7_drake.mechanism.plant import PlantOptions
+from sp7_drake.motion.scenarios import make_scenario
+from sp7_drake.systems.actuator_params import ActuatorParams
+from sp7_drake.systems.actuators import drive_arrays
+from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
+from sp7_drake.twin.poses import tracking_errors
+from sp7_drake.twin.simulate import simulate_twin
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def test_shipped_pipeline_equals_the_defaults():
+    assert load_pipeline(REPO / "diagrams" / "sp7_full.yaml") == FullPipelineConfig()
+
+
+def test_bad_pipeline_is_refused_naming_the_field(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text("plant:\n  loop_model: springs\n")
+    with pytest.raises(ParameterError, match="p.yaml:2: field 'plant.loop_model'"):
+        load_pipeline(path)
+
+
+@pytest.mark.parametrize("loop_model", ["massless_rods", "rods"])
+def test_short_run_tracks_the_reference_within_limits(loop_model):
+    motion = make_scenario("lane_change", 125.0).values
+    run = simulate_twin(motion, ClassicalMcaParams(), Sp7Geometry(), ActuatorParams(),
+                        PlantOptions(time_step_s=2e-3, loop_model=loop_model), duration_s=5.0)
+    position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
+    assert np.sqrt(np.mean(position ** 2)) <= 5e-3 and np.sqrt(np.mean(angle ** 2)) <= \
+        math.radians(0.3)
+    assert np.abs(run.platform_reference[:, 1]).max() > 0.01  # the platform really moved
+    limits = drive_arrays(ActuatorParams())
+    assert np.all(np.abs(run.actuation).max(axis=0) <= limits.torque_limit)
+    assert np.all(np.abs(run.joint_state[:, 7:]).max(axis=0) <= limits.speed_limit)
+    assert not np.any(run.reachability)
+
+
+def test_simulate_command_writes_every_output(tmp_path):
+    out = tmp_path / "sim"
+    result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
+                             "braking", "--duration", "3", "--out", str(out)],
+                            capture_output=True, text=True, timeout=300,
+                            env={**os.environ, "MPLBACKEND": "Agg"})
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["duration_s"] == pytest.approx(3.0)
+    assert summary["tracking_error"]["position_rms_mm"] <= 5.0
+    assert summary["limits_respected"] is True and summary["realtime_factor"] > 1.0
+    platform = np.loadtxt(out / "platform.csv", delimiter=",", skiprows=1)
+    reference = np.loadtxt(out / "reference.csv", delimiter=",", skiprows=1)
+    assert platform.shape[1] == 7 and reference.shape[1] == 15
+    assert platform.shape[0] == reference.shape[0] == summary["samples"]
+    assert (out / "joints.csv").read_text().splitlines()[0].startswith("t,crank_0_target")
+    for name in ("tracking.png", "joints.png"):
+        assert (out / name).read_bytes()[:4] == b"\x89PNG"
+    bad = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
+                          "braking", "--duration", "99", "--out", str(tmp_path / "never")],
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "--duration" in bad.stderr
+    assert not (tmp_path / "never").exists()
