@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml requirements.lock
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/sp7 mca --scenario tunnel_pitch --out outputs/demo
+	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider
@@ -26,6 +26,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_kinematics.py
 	$(BIN)/python benchmarks/bench_workspace.py
 	$(BIN)/python benchmarks/bench_plant.py
+	$(BIN)/python benchmarks/bench_twin.py
 
 clean:
 	rm -rf $(VENV) outputs

@@ -43,3 +43,13 @@ def test_geometry_synthesis_short_run(tmp_path):
     module = load("geometry_synthesis")
     module.main(["--out", str(tmp_path), "--samples", "8", "--iterations", "2"])
     assert any(p.suffix == ".png" for p in tmp_path.iterdir())
+
+
+def test_twin_acceptance_short_run(tmp_path):
+    module = load("twin_acceptance")
+    module.main(["--out", str(tmp_path), "--seconds", "1.5"])
+    rows = (tmp_path / "twin_acceptance.csv").read_text().splitlines()
+    assert len(rows) == 1 + 8
+    for row in rows[1:]:
+        cells = row.split(",")
+        assert cells[-1] == "True", row  # tracking and limits met on every input
