@@ -1,5 +1,6 @@
 # The full SP7 digital twin for `sp7 simulate` (sp7_drake.twin.config.FullPipelineConfig):
-# vehicle motion -> classical MCA -> IK -> joint drives -> closed-loop 6RSS-R plant.
+# vehicle motion -> classical MCA -> IK -> joint drives -> closed-loop 6RSS-R plant -> Vive
+# tracker and HMD -> motion compensation (by the tracker and by forward kinematics).
 # File fields are relative to this folder; "" means the built-in defaults of that part.
 source:
   scenario: tunnel_pitch     # a built-in scenario (`sp7 scenarios`); a file below wins
@@ -9,7 +10,7 @@ source:
 mca_params: classical_mca.yaml
 geometry: sp7_geometry.yaml
 actuators: sp7_actuators.yaml
-sensors: sp7_sensors.yaml    # Vive model parameters (used by the sensor stage)
+sensors: sp7_sensors.yaml    # Vive tracker and HMD model
 plant:
   time_step_s: 0.002         # discrete SAP step [s]: 2 ms for interactive use, 1 ms for accuracy
   loop_model: massless_rods  # rods (rod bodies + ball constraints) | massless_rods (distance constraints)

@@ -48,6 +48,19 @@ def test_short_run_tracks_the_reference_within_limits(loop_model):
     assert np.all(np.abs(run.actuation).max(axis=0) <= limits.torque_limit)
     assert np.all(np.abs(run.joint_state[:, 7:]).max(axis=0) <= limits.speed_limit)
     assert not np.any(run.reachability)
+    assert run.hmd_tracking[-1] == 1.0 and np.all(np.isfinite(run.view_error))
+
+
+def test_a_run_repeats_exactly_from_its_seed():
+    motion = make_scenario("braking", 125.0).values
+    args = (motion, ClassicalMcaParams(), Sp7Geometry(), ActuatorParams(),
+            PlantOptions(time_step_s=2e-3, loop_model="massless_rods"))
+    first = simulate_twin(*args, duration_s=2.0, seed=7)
+    again = simulate_twin(*args, duration_s=2.0, seed=7)
+    other = simulate_twin(*args, duration_s=2.0, seed=8)
+    np.testing.assert_array_equal(first.hmd_pose, again.hmd_pose)
+    np.testing.assert_array_equal(first.view_error, again.view_error)
+    assert not np.array_equal(first.hmd_pose, other.hmd_pose)
 
 
 def test_simulate_command_writes_every_output(tmp_path):
@@ -66,6 +79,9 @@ def test_simulate_command_writes_every_output(tmp_path):
     assert platform.shape[1] == 7 and reference.shape[1] == 15
     assert platform.shape[0] == reference.shape[0] == summary["samples"]
     assert (out / "joints.csv").read_text().splitlines()[0].startswith("t,crank_0_target")
+    view = summary["view_error"]
+    assert view["fk"]["position_rms_mm"] < view["tracker"]["position_rms_mm"] < 50.0
+    assert (out / "sensors.csv").read_text().splitlines()[0].startswith("t,tracker_x")
     for name in ("tracking.png", "joints.png"):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     bad = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",

@@ -37,6 +37,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, LeafSystem
 
@@ -92,6 +93,7 @@ def drive_arrays(params: ActuatorParams) -> DriveArrays:
         speed_limit=column("speed_limit_rad_s"), dt=1.0 / params.crank.controller_rate_hz)
 
 
+@njit(cache=True)
 def drive_step(a: DriveArrays, integral: np.ndarray, q_target: np.ndarray,
                v_target: np.ndarray, q: np.ndarray, v: np.ndarray):
     """One controller period for all joints (arrays (7,) or (K, 7)).
@@ -119,7 +121,7 @@ def drive_step(a: DriveArrays, integral: np.ndarray, q_target: np.ndarray,
     bound = np.where(a.ki > 0.0, a.torque_limit / np.where(a.ki > 0.0, a.ki, 1.0), 0.0)
     new_integral = np.clip(new_integral, -bound, bound)
     flags = (SATURATED_VOLTAGE * voltage_saturated + SATURATED_CURRENT * current_saturated
-             + SATURATED_SPEED * speed_saturated).astype(float)
+             + SATURATED_SPEED * speed_saturated).astype(np.float64)
     return torque, new_integral, voltage, current, flags
 
 

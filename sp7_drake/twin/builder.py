@@ -1,7 +1,8 @@
 """MakeSp7Twin: the whole chain as one Drake Diagram (builds, never simulates or serves).
 
 vehicle motion -> classical MCA -> IK -> joint drives (PID, PWM, motor, gearbox) -> the
-closed-loop 6RSS-R plant, with loggers on every stage. Optional Meshcat visualisation of the
+closed-loop 6RSS-R plant -> Vive platform tracker and HMD -> motion compensation (by the
+tracker and by forward kinematics of the measured joints), with loggers on every stage. Optional Meshcat visualisation of the
 plant (the caller owns the Meshcat instance).
 """
 
@@ -11,6 +12,7 @@ import dataclasses
 
 import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     LogVectorOutput, MatrixGain, TrajectorySource, VectorLogSink)
@@ -22,7 +24,10 @@ from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.plant import PlantOptions, build_plant
 from sp7_drake.systems.actuator_params import ActuatorParams
 from sp7_drake.systems.actuators import JointDrives, joint_state_selector
+from sp7_drake.systems.compensation import MotionCompensation
 from sp7_drake.systems.ik import InverseKinematics
+from sp7_drake.systems.vive import FramePoseSource, ViveDevice, hmd_mount, tracker_mount
+from sp7_drake.systems.vive_params import ViveParams
 
 
 @dataclasses.dataclass
@@ -44,9 +49,45 @@ def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
         breaks, np.vstack([values, values[-1:]]).T))
 
 
+def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_state):
+    """Vive devices on the platform and the head, and both motion compensations."""
+    def frame(name, body, X_BF):
+        source = builder.AddNamedSystem(name, FramePoseSource(plant, body, X_BF))
+        builder.Connect(plant.get_body_poses_output_port(), source.GetInputPort("body_poses"))
+        builder.Connect(plant.get_body_spatial_velocities_output_port(),
+                        source.GetInputPort("body_spatial_velocities"))
+        return source
+
+    X_PT, X_SH = tracker_mount(sensors.mounts), hmd_mount(sensors.mounts)
+    platform = frame("true_platform", "platform", RigidTransform())
+    tracker_truth = frame("true_tracker", "platform", X_PT)
+    hmd_truth = frame("true_hmd", "seat", X_SH)
+    devices = {}
+    for device_id, (name, params, truth) in enumerate(
+            (("tracker", sensors.tracker, tracker_truth), ("hmd", sensors.hmd, hmd_truth))):
+        device = builder.AddNamedSystem(f"vive_{name}", ViveDevice(params, seed, device_id))
+        builder.Connect(truth.GetOutputPort("pose"), device.GetInputPort("true_pose"))
+        builder.Connect(truth.GetOutputPort("velocity"), device.GetInputPort("true_velocity"))
+        devices[name] = device
+    angles = builder.AddNamedSystem("joint_angles", MatrixGain(np.eye(7, 14)))
+    builder.Connect(joint_state.get_output_port(), angles.get_input_port())
+    compensation = builder.AddNamedSystem("motion_compensation", MotionCompensation(
+        leg_vectors(geometry), X_PT, 1.0 / sensors.hmd.rate_hz,
+        home_height_m=geometry.home_height_m))
+    builder.Connect(devices["tracker"].GetOutputPort("measured_pose"),
+                    compensation.GetInputPort("tracker_pose"))
+    builder.Connect(devices["hmd"].GetOutputPort("measured_pose"),
+                    compensation.GetInputPort("hmd_pose"))
+    builder.Connect(angles.get_output_port(), compensation.GetInputPort("joint_angles"))
+    builder.Connect(platform.GetOutputPort("pose"), compensation.GetInputPort("true_reference_pose"))
+    builder.Connect(hmd_truth.GetOutputPort("pose"), compensation.GetInputPort("true_hmd_pose"))
+    return devices, compensation
+
+
 def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                 geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
-                log_period_s: float, meshcat: Meshcat | None = None) -> TwinParts:
+                log_period_s: float, meshcat: Meshcat | None = None,
+                sensors: ViveParams | None = None, seed: int = 0) -> TwinParts:
     """The digital twin for one vehicle motion (K, 6) sampled at the MCA rate."""
     builder = DiagramBuilder()
     dt = 1.0 / mca_params.sample_rate_hz
@@ -66,6 +107,8 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
     if meshcat is not None:
         MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+    devices, compensation = _add_sensors(builder, plant, geometry, sensors or ViveParams(),
+                                         seed, joint_state)
 
     def log(port, name):
         sink = LogVectorOutput(port, builder, log_period_s)
@@ -81,6 +124,11 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         "joint_state": log(joint_state.get_output_port(), "joint_state"),
         "actuation": log(drives.GetOutputPort("actuation"), "actuation"),
         "plant_state": log(plant.get_state_output_port(), "plant_state"),
+        "tracker_pose": log(devices["tracker"].GetOutputPort("measured_pose"), "tracker_pose"),
+        "tracker_tracking": log(devices["tracker"].GetOutputPort("tracking"), "tracker_tracking"),
+        "hmd_pose": log(devices["hmd"].GetOutputPort("measured_pose"), "hmd_pose"),
+        "hmd_tracking": log(devices["hmd"].GetOutputPort("tracking"), "hmd_tracking"),
+        "view_error": log(compensation.GetOutputPort("view_error"), "view_error"),
     }
     diagram = builder.Build()
     diagram.set_name("sp7_twin")

@@ -13,8 +13,11 @@ outputs in DIR:
   platform.csv   t,x,y,z,roll,pitch,yaw: the true pose from the plant (m, rad; yaw = the seat's)
   joints.csv     t, joint targets and target rates (IK), measured angles and rates, torques
                  (crank_0..5, seat_yaw; rad, rad/s, N m)
+  sensors.csv    t, Vive tracker and HMD measured poses (m, quaternion wxyz) and tracking
+                 flags, view error of compensation by the tracker and by FK (m, rad)
   summary.json   realtime_factor, tracking error (RMS and max, mm and deg), peak workspace
-                 use, peak tilt rate and acceleration, joint torque and speed peaks and limits
+                 use, peak tilt rate and acceleration, joint torque and speed peaks and limits,
+                 view error of both motion compensations, loss of tracking
   tracking.png, joints.png
 """
 
@@ -54,6 +57,7 @@ def run(args) -> int:
     from sp7_drake.motion.signal import resample
     from sp7_drake.outputs import staged_output
     from sp7_drake.systems.actuator_params import ActuatorParams, load_actuator_params
+    from sp7_drake.systems.vive_params import ViveParams, load_vive_params
     from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
     from sp7_drake.twin.report import write_twin_report
     from sp7_drake.twin.simulate import simulate_twin
@@ -63,6 +67,7 @@ def run(args) -> int:
     mca = _part(base, config.mca_params, load_mca_params, ClassicalMcaParams)
     geometry = _part(base, config.geometry, load_geometry, Sp7Geometry)
     actuators = _part(base, config.actuators, load_actuator_params, ActuatorParams)
+    sensors = _part(base, config.sensors, load_vive_params, ViveParams)
     fs = mca.sample_rate_hz
     if args.input is not None:
         motion = resample(read_motion(args.input, args.format or "native"), fs,
@@ -80,7 +85,8 @@ def run(args) -> int:
     run_ = simulate_twin(values, mca, geometry, actuators,
                          PlantOptions(time_step_s=config.plant.time_step_s,
                                       loop_model=config.plant.loop_model),
-                         duration_s=duration, log_rate_hz=config.log_rate_hz)
+                         duration_s=duration, log_rate_hz=config.log_rate_hz,
+                         sensors=sensors, seed=config.seed)
     with staged_output(args.out) as stage:
         summary = write_twin_report(stage, mca, actuators, run_, motion.source,
                                     {"plant": {"time_step_s": config.plant.time_step_s,
@@ -91,6 +97,11 @@ def run(args) -> int:
           f"{e['position_rms_mm']:.2f} mm / {e['orientation_rms_deg']:.3f} deg "
           f"(max {e['position_max_mm']:.2f} mm / {e['orientation_max_deg']:.3f} deg); "
           f"limits {'respected' if summary['limits_respected'] else 'EXCEEDED'}")
-    print(f"wrote {args.out}/reference.csv, platform.csv, joints.csv, summary.json, "
+    v = summary["view_error"]
+    if v["tracker"] and v["fk"]:
+        print(f"view error RMS: by the tracker {v['tracker']['position_rms_mm']:.1f} mm / "
+              f"{v['tracker']['orientation_rms_deg']:.2f} deg, by FK {v['fk']['position_rms_mm']:.1f}"
+              f" mm / {v['fk']['orientation_rms_deg']:.2f} deg")
+    print(f"wrote {args.out}/reference.csv, platform.csv, joints.csv, sensors.csv, summary.json, "
           "tracking.png, joints.png")
     return 0

@@ -27,6 +27,39 @@ JOINT_COLUMNS = (("t",) + tuple(f"{j}_target" for j in JOINTS) + tuple(f"{j}_tar
                  + tuple(f"{j}_torque" for j in JOINTS))
 
 
+SENSOR_COLUMNS = (("t",) + tuple(f"tracker_{c}" for c in ("x", "y", "z", "qw", "qx", "qy", "qz"))
+                  + ("tracker_tracking",)
+                  + tuple(f"hmd_{c}" for c in ("x", "y", "z", "qw", "qx", "qy", "qz"))
+                  + ("hmd_tracking", "view_error_tracker_m", "view_error_tracker_rad",
+                     "view_error_fk_m", "view_error_fk_rad"))
+
+
+def view_error_summary(run: TwinRun) -> dict:
+    """RMS and max of the HMD-in-platform error of compensation (a) by the Vive tracker and
+    (b) by forward kinematics, over the samples where the devices it uses were tracking."""
+    out = {}
+
+    def settled(flag):
+        # The compensation reads the devices one update late: a sample counts once the
+        # device has been tracking for the two log samples before it as well.
+        ok = flag > 0.5
+        return ok & np.r_[False, ok[:-1]] & np.r_[False, False, ok[:-2]]
+
+    valid_a = settled(run.tracker_tracking) & settled(run.hmd_tracking)
+    valid_b = settled(run.hmd_tracking)
+    for name, cols, valid in (("tracker", (0, 1), valid_a), ("fk", (2, 3), valid_b)):
+        position, angle = run.view_error[valid, cols[0]], run.view_error[valid, cols[1]]
+        if position.size == 0:
+            out[name] = None
+            continue
+        out[name] = {"position_rms_mm": 1e3 * float(np.sqrt(np.mean(position ** 2))),
+                     "position_max_mm": 1e3 * float(position.max()),
+                     "orientation_rms_deg": math.degrees(float(np.sqrt(np.mean(angle ** 2)))),
+                     "orientation_max_deg": math.degrees(float(angle.max())),
+                     "samples": int(position.size)}
+    return out
+
+
 def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: TwinRun) -> dict:
     """summary.json's figures."""
     position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
@@ -55,6 +88,10 @@ def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: Twi
         "limits_respected": bool(np.all(torque_peak <= arrays.torque_limit + 1e-9)
                                  and np.all(speed_peak <= arrays.speed_limit)),
         "unreachable_references": int(np.count_nonzero(run.reachability)),
+        "view_error": view_error_summary(run),
+        "tracking_loss_percent": {
+            "tracker": 100.0 * float(1.0 - run.tracker_tracking.mean()),
+            "hmd": 100.0 * float(1.0 - run.hmd_tracking.mean())},
     }
     reference = summarize(params, run.platform_reference, run.tilt)
     out.update({f"reference_{k}" if k == "peak_workspace_use_percent" else k: v
@@ -116,6 +153,10 @@ def write_twin_report(folder: pathlib.Path, params: ClassicalMcaParams,
                delimiter=",", header=",".join(REFERENCE_COLUMNS), comments="", fmt=fmt)
     np.savetxt(folder / "platform.csv", np.column_stack([run.t, run.platform_pose]),
                delimiter=",", header=",".join(POSE_COLUMNS), comments="", fmt=fmt)
+    np.savetxt(folder / "sensors.csv",
+               np.column_stack([run.t, run.tracker_pose, run.tracker_tracking, run.hmd_pose,
+                                run.hmd_tracking, run.view_error]),
+               delimiter=",", header=",".join(SENSOR_COLUMNS), comments="", fmt=fmt)
     np.savetxt(folder / "joints.csv",
                np.column_stack([run.t, run.joint_command, run.joint_state, run.actuation]),
                delimiter=",", header=",".join(JOINT_COLUMNS), comments="", fmt=fmt)

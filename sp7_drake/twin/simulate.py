@@ -31,6 +31,11 @@ class TwinRun:
     joint_state: np.ndarray         # (K, 14) measured angles and rates
     actuation: np.ndarray           # (K, 7) N m
     platform_pose: np.ndarray       # (K, 6) true task pose from the plant
+    tracker_pose: np.ndarray        # (K, 7) Vive platform tracker: position [m], quaternion wxyz
+    tracker_tracking: np.ndarray    # (K,) 1 = fresh sample, 0 = held (loss)
+    hmd_pose: np.ndarray            # (K, 7) Vive HMD
+    hmd_tracking: np.ndarray        # (K,)
+    view_error: np.ndarray          # (K, 4) compensation by tracker [m, rad], by FK [m, rad]
     simulated_s: float
     wall_time_s: float
     build_time_s: float
@@ -59,13 +64,13 @@ def initial_state(parts, actuators: ActuatorParams, context) -> None:
 def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                   geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
                   duration_s: float | None = None, log_rate_hz: float = 125.0,
-                  meshcat=None) -> TwinRun:
+                  meshcat=None, sensors=None, seed: int = 0) -> TwinRun:
     """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
     the whole input)."""
     start = time.perf_counter()
     log_period = 1.0 / log_rate_hz
     parts = MakeSp7Twin(vehicle_motion, mca_params, geometry, actuators, plant_options,
-                        log_period, meshcat)
+                        log_period, meshcat, sensors, seed)
     context = parts.diagram.CreateDefaultContext()
     initial_state(parts, actuators, context)
     simulator = Simulator(parts.diagram, context)
@@ -87,4 +92,7 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         tilt=logs["tilt"], joint_command=logs["joint_command"],
         reachability=logs["reachability"][:, 0], joint_state=logs["joint_state"],
         actuation=logs["actuation"], platform_pose=task_poses_from_states(parts.plant, states),
+        tracker_pose=logs["tracker_pose"], tracker_tracking=logs["tracker_tracking"][:, 0],
+        hmd_pose=logs["hmd_pose"], hmd_tracking=logs["hmd_tracking"][:, 0],
+        view_error=logs["view_error"],
         simulated_s=duration, wall_time_s=done - built, build_time_s=built - start)
