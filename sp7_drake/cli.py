@@ -80,6 +80,7 @@ def _parser() -> argparse.ArgumentParser:
     from sp7_drake.twin import cli as twin_cli
     workspace_cli.add_parser(sub)
     twin_cli.add_parser(sub)
+    twin_cli.add_diagram_parser(sub)
 
     sub.add_parser("scenarios", help="list the built-in scenarios",
                    description="List the built-in synthetic vehicle motions for `sp7 mca "
@@ -194,7 +195,8 @@ def main(argv: list[str] | None = None) -> int:
     from sp7_drake.twin import cli as twin_cli
 
     handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk,
-                "workspace": workspace_cli.run, "simulate": twin_cli.run}
+                "workspace": workspace_cli.run, "simulate": twin_cli.run,
+                "diagram": twin_cli.run_diagram}
     try:
         return handlers[args.command](args)
     except (MotionInputError, ParameterError) as e:
@@ -204,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as e:
-        if args.command != "simulate":
+        if args.command not in ("simulate", "diagram"):
             raise
         print(f"error: {e}", file=sys.stderr)  # an unusable --duration or scenario name
         return EXIT_BAD_INPUT

@@ -40,6 +40,9 @@ def staged_file(path: str | pathlib.Path) -> Iterator[pathlib.Path]:
     stage = pathlib.Path(name)
     try:
         yield stage
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(stage, 0o666 & ~umask)  # mkstemp's 0600 would hide the file from others
         os.replace(stage, path)
     finally:
         stage.unlink(missing_ok=True)

@@ -89,3 +89,16 @@ def test_simulate_command_writes_every_output(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "--duration" in bad.stderr
     assert not (tmp_path / "never").exists()
+
+
+def test_diagram_command_draws_every_stage(tmp_path):
+    for name in ("twin.dot", "twin.svg"):
+        result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "diagram", "--out",
+                                 str(tmp_path / name)], capture_output=True, text=True,
+                                timeout=300)
+        assert result.returncode == 0, result.stderr
+        text = (tmp_path / name).read_text()
+        for stage in ("mca", "ik", "joint_drives", "vive_tracker", "vive_hmd",
+                      "motion_compensation"):
+            assert stage in text, (name, stage)
+    assert (tmp_path / "twin.svg").read_text().lstrip().startswith(("<?xml", "<svg"))

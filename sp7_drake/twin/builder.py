@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from pydrake.geometry import Meshcat, MeshcatVisualizer
+from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
@@ -39,6 +39,7 @@ class TwinParts:
     loggers: dict[str, VectorLogSink]
     mca_params: ClassicalMcaParams
     geometry: Sp7Geometry
+    visualizer: MeshcatVisualizer | None = None
 
 
 def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
@@ -105,8 +106,10 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     builder.Connect(plant.get_state_output_port(), joint_state.get_input_port())
     builder.Connect(joint_state.get_output_port(), drives.GetInputPort("joint_state"))
     builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
+    visualizer = None
     if meshcat is not None:
-        MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, scene_graph, meshcat, MeshcatVisualizerParams(publish_period=1.0 / 30.0))
     devices, compensation = _add_sensors(builder, plant, geometry, sensors or ViveParams(),
                                          seed, joint_state)
 
@@ -132,4 +135,4 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     }
     diagram = builder.Build()
     diagram.set_name("sp7_twin")
-    return TwinParts(diagram, plant, loggers, mca_params, geometry)
+    return TwinParts(diagram, plant, loggers, mca_params, geometry, visualizer)

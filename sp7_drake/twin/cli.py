@@ -36,6 +36,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="a vehicle-motion CSV (see `sp7 mca --help`)")
     p.add_argument("--format", choices=("native", "xplane-sp7"), help="format of --input")
     p.add_argument("--duration", type=float, metavar="S", help="simulated time [s]")
+    p.add_argument("--html", type=pathlib.Path, metavar="FILE",
+                   help="also write a standalone HTML replay of the run (Meshcat, 30 frames/s)")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     return p
 
@@ -55,7 +57,7 @@ def run(args) -> int:
     from sp7_drake.motion.readers import read_motion
     from sp7_drake.motion.scenarios import make_scenario
     from sp7_drake.motion.signal import resample
-    from sp7_drake.outputs import staged_output
+    from sp7_drake.outputs import staged_file, staged_output
     from sp7_drake.systems.actuator_params import ActuatorParams, load_actuator_params
     from sp7_drake.systems.vive_params import ViveParams, load_vive_params
     from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
@@ -82,11 +84,15 @@ def run(args) -> int:
     duration = args.duration if args.duration is not None else (config.duration_s or None)
     if duration is not None and not 0.0 < duration <= len(values) / fs:
         raise ValueError(f"--duration must lie in (0, {len(values) / fs:g}] s, got {duration}")
+    meshcat = None
+    if args.html is not None:
+        from pydrake.geometry import Meshcat
+        meshcat = Meshcat()
     run_ = simulate_twin(values, mca, geometry, actuators,
                          PlantOptions(time_step_s=config.plant.time_step_s,
                                       loop_model=config.plant.loop_model),
                          duration_s=duration, log_rate_hz=config.log_rate_hz,
-                         sensors=sensors, seed=config.seed)
+                         sensors=sensors, seed=config.seed, meshcat=meshcat)
     with staged_output(args.out) as stage:
         summary = write_twin_report(stage, mca, actuators, run_, motion.source,
                                     {"plant": {"time_step_s": config.plant.time_step_s,
@@ -97,6 +103,10 @@ def run(args) -> int:
           f"{e['position_rms_mm']:.2f} mm / {e['orientation_rms_deg']:.3f} deg "
           f"(max {e['position_max_mm']:.2f} mm / {e['orientation_max_deg']:.3f} deg); "
           f"limits {'respected' if summary['limits_respected'] else 'EXCEEDED'}")
+    if meshcat is not None:
+        with staged_file(args.html) as stage:
+            stage.write_text(meshcat.StaticHtml())
+        print(f"wrote the replay {args.html} (open it in a browser)")
     v = summary["view_error"]
     if v["tracker"] and v["fk"]:
         print(f"view error RMS: by the tracker {v['tracker']['position_rms_mm']:.1f} mm / "
@@ -104,4 +114,49 @@ def run(args) -> int:
               f" mm / {v['fk']['orientation_rms_deg']:.2f} deg")
     print(f"wrote {args.out}/reference.csv, platform.csv, joints.csv, sensors.csv, summary.json, "
           "tracking.png, joints.png")
+    return 0
+
+
+def add_diagram_parser(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "diagram", help="draw the twin's Diagram (Graphviz)",
+        description="Write the Drake Diagram of the digital twin as Graphviz source (.dot) or, "
+                    "with the Graphviz `dot` program installed, as SVG.")
+    p.add_argument("diagram", nargs="?", type=pathlib.Path, metavar="DIAGRAM.yaml",
+                   help="pipeline description (default: the values of diagrams/sp7_full.yaml)")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.svg|FILE.dot")
+    p.add_argument("--depth", type=int, default=1, help="nesting levels to expand (default 1)")
+    return p
+
+
+def run_diagram(args) -> int:
+    import shutil
+    import subprocess
+
+    from sp7_drake.mca.params import ClassicalMcaParams
+    from sp7_drake.mechanism.geometry import Sp7Geometry
+    from sp7_drake.mechanism.plant import PlantOptions
+    from sp7_drake.outputs import staged_file
+    from sp7_drake.systems.actuator_params import ActuatorParams
+    from sp7_drake.twin.builder import MakeSp7Twin
+    from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
+
+    if args.out.suffix not in (".svg", ".dot"):
+        raise ValueError(f"--out must end in .svg or .dot, got {args.out.name}")
+    config = load_pipeline(args.diagram) if args.diagram else FullPipelineConfig()
+    parts = MakeSp7Twin(np.zeros((2, 6)), ClassicalMcaParams(), Sp7Geometry(), ActuatorParams(),
+                        PlantOptions(time_step_s=config.plant.time_step_s,
+                                     loop_model=config.plant.loop_model), 1.0 / config.log_rate_hz)
+    dot = parts.diagram.GetGraphvizString(max_depth=args.depth)
+    with staged_file(args.out) as stage:
+        if args.out.suffix == ".dot":
+            stage.write_text(dot)
+        else:
+            program = shutil.which("dot")
+            if program is None:
+                raise ValueError("writing SVG needs Graphviz's `dot` (Debian package graphviz); "
+                                 "write FILE.dot instead")
+            stage.write_bytes(subprocess.run([program, "-Tsvg"], input=dot.encode(),
+                                             capture_output=True, check=True).stdout)
+    print(f"wrote {args.out}")
     return 0

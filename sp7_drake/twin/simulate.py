@@ -74,12 +74,17 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     context = parts.diagram.CreateDefaultContext()
     initial_state(parts, actuators, context)
     simulator = Simulator(parts.diagram, context)
+    if parts.visualizer is not None:
+        parts.visualizer.StartRecording()
     simulator.Initialize()
     built = time.perf_counter()
     duration = duration_s if duration_s is not None else \
         vehicle_motion.shape[0] / mca_params.sample_rate_hz
     simulator.AdvanceTo(duration)
     done = time.perf_counter()
+    if parts.visualizer is not None:
+        parts.visualizer.StopRecording()
+        parts.visualizer.PublishRecording()
 
     def data(name):
         log = parts.loggers[name].FindLog(context)

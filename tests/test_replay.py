@@ -1,0 +1,42 @@
+"""The standalone HTML replay of `sp7 simulate --html`, opened in headless Chromium."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+from PIL import Image
+
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                  "--no-first-run", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--use-gl=swiftshader",
+                  "--enable-unsafe-swiftshader", "--window-size=1000,800",
+                  "--virtual-time-budget=20000"]
+
+
+def chromium() -> str:
+    path = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert path, "this test needs Chromium (Debian package chromium; .ci/run installs it)"
+    return path
+
+
+def test_replay_draws_the_model(tmp_path):
+    html = tmp_path / "replay.html"
+    result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
+                             "braking", "--duration", "1", "--html", str(html),
+                             "--out", str(tmp_path / "run")],
+                            capture_output=True, text=True, timeout=300,
+                            env={**os.environ, "MPLBACKEND": "Agg"})
+    assert result.returncode == 0, result.stderr
+    assert html.stat().st_size > 100_000 and oct(html.stat().st_mode)[-3:] != "600"
+    shot = tmp_path / "shot.png"
+    subprocess.run([chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'profile'}",
+                    f"--screenshot={shot}", html.as_uri()],
+                   capture_output=True, timeout=120, check=False)
+    pixels = np.asarray(Image.open(shot).convert("RGB")).astype(int)
+    red = (pixels[..., 0] > 150) & (pixels[..., 1] < 90) & (pixels[..., 2] < 90)
+    blue = (pixels[..., 2] > 120) & (pixels[..., 0] < 90)
+    # The seat (red) and the cranks (blue) are drawn: the scene loaded, not a blank page.
+    assert red.sum() > 500 and blue.sum() > 100, (red.sum(), blue.sum())
