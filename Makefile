@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml requirements.lock
 setup: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo
+	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo --html outputs/demo/replay.html
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -p no:cacheprovider
