@@ -102,3 +102,30 @@ def test_diagram_command_draws_every_stage(tmp_path):
                       "motion_compensation"):
             assert stage in text, (name, stage)
     assert (tmp_path / "twin.svg").read_text().lstrip().startswith(("<?xml", "<svg"))
+
+
+def test_progress_is_reported_once_per_simulated_second_up_to_the_end():
+    calls = []
+    motion = make_scenario("braking", 125.0).values
+    simulate_twin(motion, ClassicalMcaParams(), Sp7Geometry(), ActuatorParams(),
+                  PlantOptions(time_step_s=2e-3, loop_model="massless_rods"), duration_s=2.5,
+                  progress=lambda t, d: calls.append((t, d)))
+    assert calls == [(1.0, 2.5), (2.0, 2.5), (2.5, 2.5)]
+
+
+def test_progress_bar_draws_only_on_a_terminal():
+    import io
+
+    from sp7_drake.twin.cli import progress_bar
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    assert progress_bar(io.StringIO()) is None
+    screen = Terminal()
+    show = progress_bar(screen)
+    show(16.0, 32.0)
+    show(32.0, 32.0)
+    assert "[###############...............]    16.0 / 32.0 s" in screen.getvalue()
+    assert screen.getvalue().endswith("32.0 / 32.0 s\n")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import sys
 
 import numpy as np
 
@@ -40,6 +41,21 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help="also write a standalone HTML replay of the run (Meshcat, 30 frames/s)")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     return p
+
+
+def progress_bar(stream):
+    """A progress(t, duration) callback drawing `[#####.....]  12.0 / 32.0 s` on stream
+    (a terminal only)."""
+    if not stream.isatty():
+        return None
+
+    def show(t: float, duration: float) -> None:
+        filled = int(30 * t / duration)
+        stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {t:7.1f} / {duration:.1f} s")
+        if t >= duration:
+            stream.write("\n")
+        stream.flush()
+    return show
 
 
 def _part(base: pathlib.Path | None, name: str, loader, default):
@@ -92,7 +108,8 @@ def run(args) -> int:
                          PlantOptions(time_step_s=config.plant.time_step_s,
                                       loop_model=config.plant.loop_model),
                          duration_s=duration, log_rate_hz=config.log_rate_hz,
-                         sensors=sensors, seed=config.seed, meshcat=meshcat)
+                         sensors=sensors, seed=config.seed, meshcat=meshcat,
+                         progress=progress_bar(sys.stderr))
     with staged_output(args.out) as stage:
         summary = write_twin_report(stage, mca, actuators, run_, motion.source,
                                     {"plant": {"time_step_s": config.plant.time_step_s,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
@@ -64,9 +65,11 @@ def initial_state(parts, actuators: ActuatorParams, context) -> None:
 def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                   geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
                   duration_s: float | None = None, log_rate_hz: float = 125.0,
-                  meshcat=None, sensors=None, seed: int = 0) -> TwinRun:
+                  meshcat=None, sensors=None, seed: int = 0,
+                  progress: Callable[[float, float], None] | None = None) -> TwinRun:
     """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
-    the whole input)."""
+    the whole input). progress(t, duration), if given, is called about once per simulated
+    second."""
     start = time.perf_counter()
     log_period = 1.0 / log_rate_hz
     parts = MakeSp7Twin(vehicle_motion, mca_params, geometry, actuators, plant_options,
@@ -80,7 +83,10 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     built = time.perf_counter()
     duration = duration_s if duration_s is not None else \
         vehicle_motion.shape[0] / mca_params.sample_rate_hz
-    simulator.AdvanceTo(duration)
+    for t in np.append(np.arange(1.0, duration, 1.0), duration):
+        simulator.AdvanceTo(float(t))
+        if progress is not None:
+            progress(float(t), duration)
     done = time.perf_counter()
     if parts.visualizer is not None:
         parts.visualizer.StopRecording()
