@@ -38,5 +38,9 @@ def test_replay_draws_the_model(tmp_path):
     pixels = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     red = (pixels[..., 0] > 150) & (pixels[..., 1] < 90) & (pixels[..., 2] < 90)
     blue = (pixels[..., 2] > 120) & (pixels[..., 0] < 90)
-    # The seat (red) and the cranks (blue) are drawn: the scene loaded, not a blank page.
-    assert red.sum() > 500 and blue.sum() > 100, (red.sum(), blue.sum())
+    green = (pixels[..., 1] > 150) & (pixels[..., 0] < 190) & (pixels[..., 2] < 190) & \
+        (pixels[..., 1] - pixels[..., 0] > 30)
+    # The seat (red), the cranks (blue) and the reference ghost (green) are drawn: the scene
+    # loaded, not a blank page.
+    assert red.sum() > 500 and blue.sum() > 100 and green.sum() > 100, \
+        (red.sum(), blue.sum(), green.sum())

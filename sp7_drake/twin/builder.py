@@ -2,8 +2,9 @@
 
 vehicle motion -> classical MCA -> IK -> joint drives (PID, PWM, motor, gearbox) -> the
 closed-loop 6RSS-R plant -> Vive platform tracker and HMD -> motion compensation (by the
-tracker and by forward kinematics of the measured joints), with loggers on every stage. Optional Meshcat visualisation of the
-plant (the caller owns the Meshcat instance).
+tracker and by forward kinematics of the measured joints), with loggers on every stage.
+Optional Meshcat visualisation of the plant with the MCA's reference as a ghost beside it
+(the caller owns the Meshcat instance).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from sp7_drake.mechanism.plant import PlantOptions, build_plant
 from sp7_drake.systems.actuator_params import ActuatorParams
 from sp7_drake.systems.actuators import JointDrives, joint_state_selector
 from sp7_drake.systems.compensation import MotionCompensation
+from sp7_drake.systems.ghost import ReferenceGhost
 from sp7_drake.systems.ik import InverseKinematics
 from sp7_drake.systems.vive import FramePoseSource, ViveDevice, hmd_mount, tracker_mount
 from sp7_drake.systems.vive_params import ViveParams
@@ -110,6 +112,9 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, meshcat, MeshcatVisualizerParams(publish_period=1.0 / 30.0))
+        ghost = builder.AddNamedSystem("reference_ghost", ReferenceGhost(meshcat, geometry))
+        builder.Connect(mca.GetOutputPort("platform_reference"),
+                        ghost.GetInputPort("platform_reference"))
     devices, compensation = _add_sensors(builder, plant, geometry, sensors or ViveParams(),
                                          seed, joint_state)
 

@@ -37,6 +37,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         help="a vehicle-motion CSV (see `sp7 mca --help`)")
     p.add_argument("--format", choices=("native", "xplane-sp7"), help="format of --input")
     p.add_argument("--duration", type=float, metavar="S", help="simulated time [s]")
+    p.add_argument("--meshcat", action="store_true",
+                   help="serve a live 3-D view (the URL is printed): the plant, and the MCA's "
+                        "reference as a green ghost beside it; runs at real time, replay after")
     p.add_argument("--html", type=pathlib.Path, metavar="FILE",
                    help="also write a standalone HTML replay of the run (Meshcat, 30 frames/s)")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
@@ -101,15 +104,18 @@ def run(args) -> int:
     if duration is not None and not 0.0 < duration <= len(values) / fs:
         raise ValueError(f"--duration must lie in (0, {len(values) / fs:g}] s, got {duration}")
     meshcat = None
-    if args.html is not None:
+    if args.html is not None or args.meshcat:
         from pydrake.geometry import Meshcat
         meshcat = Meshcat()
+        if args.meshcat:
+            print(f"live view: {meshcat.web_url()}", flush=True)
     run_ = simulate_twin(values, mca, geometry, actuators,
                          PlantOptions(time_step_s=config.plant.time_step_s,
                                       loop_model=config.plant.loop_model),
                          duration_s=duration, log_rate_hz=config.log_rate_hz,
                          sensors=sensors, seed=config.seed, meshcat=meshcat,
-                         progress=progress_bar(sys.stderr))
+                         progress=progress_bar(sys.stderr),
+                         realtime_rate=1.0 if args.meshcat else 0.0)
     with staged_output(args.out) as stage:
         summary = write_twin_report(stage, mca, actuators, run_, motion.source,
                                     {"plant": {"time_step_s": config.plant.time_step_s,
@@ -124,6 +130,9 @@ def run(args) -> int:
         with staged_file(args.html) as stage:
             stage.write_text(meshcat.StaticHtml())
         print(f"wrote the replay {args.html} (open it in a browser)")
+    if args.meshcat and sys.stdin.isatty():
+        input(f"the replay is at {meshcat.web_url()} (use its animation controls); "
+              "press Enter to stop serving ")
     v = summary["view_error"]
     if v["tracker"] and v["fk"]:
         print(f"view error RMS: by the tracker {v['tracker']['position_rms_mm']:.1f} mm / "

@@ -66,10 +66,12 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                   geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
                   duration_s: float | None = None, log_rate_hz: float = 125.0,
                   meshcat=None, sensors=None, seed: int = 0,
-                  progress: Callable[[float, float], None] | None = None) -> TwinRun:
+                  progress: Callable[[float, float], None] | None = None,
+                  realtime_rate: float = 0.0) -> TwinRun:
     """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
     the whole input). progress(t, duration), if given, is called about once per simulated
-    second."""
+    second. realtime_rate > 0 paces the simulation (1.0 = wall-clock time, for watching it
+    live in Meshcat); 0 runs as fast as possible."""
     start = time.perf_counter()
     log_period = 1.0 / log_rate_hz
     parts = MakeSp7Twin(vehicle_motion, mca_params, geometry, actuators, plant_options,
@@ -77,6 +79,7 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     context = parts.diagram.CreateDefaultContext()
     initial_state(parts, actuators, context)
     simulator = Simulator(parts.diagram, context)
+    simulator.set_target_realtime_rate(realtime_rate)
     if parts.visualizer is not None:
         parts.visualizer.StartRecording()
     simulator.Initialize()
