@@ -14,22 +14,3 @@ DEG = math.pi / 180.0
 MM = 1e-3
 """One millimetre in metres."""
 
-
-def deg_to_rad(value_deg):
-    """Degrees -> radians (works on floats and numpy arrays)."""
-    return value_deg * DEG
-
-
-def rad_to_deg(value_rad):
-    """Radians -> degrees (works on floats and numpy arrays)."""
-    return value_rad / DEG
-
-
-def mm_to_m(value_mm):
-    """Millimetres -> metres."""
-    return value_mm * MM
-
-
-def m_to_mm(value_m):
-    """Metres -> millimetres."""
-    return value_m / MM

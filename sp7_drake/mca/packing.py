@@ -128,12 +128,3 @@ def pack(params: ClassicalMcaParams | Sequence[ClassicalMcaParams]) -> PackedMca
     y0[:, 0:3] = neutral
     return PackedMca(ScalingArrays(*scaling), translational, rotational, tilt, d, y0)
 
-
-def select(packed: PackedMca, index: int) -> PackedMca:
-    """The packed arrays of one instance (leading axis kept, length 1)."""
-    def take(group):
-        return type(group)(*[np.ascontiguousarray(v[index:index + 1]) if isinstance(v, np.ndarray)
-                             else v for v in group])
-    return PackedMca(take(packed.scaling), take(packed.translational), take(packed.rotational),
-                     take(packed.tilt), packed.combiner_d,
-                     np.ascontiguousarray(packed.combiner_y0[index:index + 1]))
