@@ -1,6 +1,7 @@
 """The twin's acceptance figures on every built-in scenario and the lab's X-Plane recording:
 tracking error (RMS and max, mm and deg), joint torque and speed peaks against their limits,
-true workspace use, real-time factor.
+true workspace use (against the prescribed box; the MCA commands it shrunk by the default
+tracking margin of diagrams/sp7_full.yaml), real-time factor.
 
 Run: .venv/bin/python analyses/twin_acceptance.py [--step 0.002] [--loop massless_rods]
      [--seconds S] [--out DIR]
@@ -25,6 +26,7 @@ from sp7_drake.motion.scenarios import list_scenarios, make_scenario
 from sp7_drake.motion.signal import resample
 from sp7_drake.systems.actuator_params import ActuatorParams
 from sp7_drake.systems.actuators import drive_arrays
+from sp7_drake.twin.config import TrackingMargin, commanded_params
 from sp7_drake.twin.poses import tracking_errors
 from sp7_drake.twin.simulate import simulate_twin
 
@@ -36,6 +38,7 @@ COLUMNS = ("input", "seconds", "rtf", "pos_rms_mm", "pos_max_mm", "ang_rms_deg",
 def acceptance(options: PlantOptions, seconds: float | None = None) -> list[tuple]:
     """One row per input (see COLUMNS)."""
     params, actuators = ClassicalMcaParams(), ActuatorParams()
+    commanded = commanded_params(params, TrackingMargin())
     limits = drive_arrays(actuators)
     inputs = {i.name: make_scenario(i.name, 125.0).values for i in list_scenarios()}
     inputs["xplane_test3"] = resample(read_motion(REPO / "tests" / "data" /
@@ -44,14 +47,15 @@ def acceptance(options: PlantOptions, seconds: float | None = None) -> list[tupl
     rows = []
     for name, u in inputs.items():
         duration = min(seconds, len(u) / 125.0) if seconds else None
-        run = simulate_twin(u, params, Sp7Geometry(), actuators, options, duration_s=duration)
+        run = simulate_twin(u, commanded, Sp7Geometry(), actuators, options, duration_s=duration)
         position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
         torque = 100 * (np.abs(run.actuation).max(axis=0) / limits.torque_limit).max()
         speed = 100 * (np.abs(run.joint_state[:, 7:]).max(axis=0) / limits.speed_limit).max()
         use = workspace_use(params, run.platform_pose).max()
         pos_rms = 1e3 * math.sqrt(np.mean(position ** 2))
         ang_rms = math.degrees(math.sqrt(np.mean(angle ** 2)))
-        ok = bool(pos_rms <= 5.0 and ang_rms <= 0.3 and torque <= 100 and speed <= 100)
+        ok = bool(pos_rms <= 5.0 and ang_rms <= 0.3 and torque <= 100 and speed <= 100
+                  and use <= 100.0)
         rows.append((name, run.simulated_s, run.realtime_factor, pos_rms, 1e3 * position.max(),
                      ang_rms, math.degrees(angle.max()), torque, speed, use, ok))
     return rows

@@ -2,6 +2,8 @@
 # vehicle motion -> classical MCA -> IK -> joint drives -> closed-loop 6RSS-R plant -> Vive
 # tracker and HMD -> motion compensation (by the tracker and by forward kinematics).
 # File fields are relative to this folder; "" means the built-in defaults of that part.
+# sp7_mca_only.yaml beside it describes the MCA alone.
+pipeline: full               # full | mca (the MCA alone: source -> MCA -> loggers)
 source:
   scenario: tunnel_pitch     # a built-in scenario (`sp7 scenarios`); a file below wins
   file: ""                   # a vehicle-motion CSV instead
@@ -14,6 +16,13 @@ sensors: sp7_sensors.yaml    # Vive tracker and HMD model
 plant:
   time_step_s: 0.002         # discrete SAP step [s]: 2 ms for interactive use, 1 ms for accuracy
   loop_model: massless_rods  # rods (rod bodies + ball constraints) | massless_rods (distance constraints)
+tracking_margin:
+  # The MCA commands the box of classical_mca.yaml shrunk by this much on every side, so that
+  # the plant's tracking error (max 1.8 mm / 0.37 deg over every scenario and the X-Plane
+  # flight, analyses/twin_acceptance.py) cannot carry the true pose out of the box where the
+  # reference rides its boundary (the aerobatic X-Plane flight: heave and roll).
+  position_mm: 1.5
+  orientation_deg: 0.15
 seed: 0                      # random seed of the sensor noise: a run repeats exactly
 duration_s: 0.0              # simulated time [s]; 0 = the whole input
 tail_s: 0.0                  # rest appended after the input [s]

@@ -82,7 +82,7 @@ def test_simulate_command_writes_every_output(tmp_path):
     view = summary["view_error"]
     assert view["fk"]["position_rms_mm"] < view["tracker"]["position_rms_mm"] < 50.0
     assert (out / "sensors.csv").read_text().splitlines()[0].startswith("t,tracker_x")
-    for name in ("tracking.png", "joints.png"):
+    for name in ("tracking.png", "joints.png", "sensors.png"):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     bad = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
                           "braking", "--duration", "99", "--out", str(tmp_path / "never")],

@@ -7,12 +7,9 @@ import time
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
 
-from sp7_drake.mca.builder import MakeClassicalMca
 from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mca.pipeline import MakeMcaPipeline
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,17 +50,9 @@ def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
     start = time.perf_counter()
     dt = 1.0 / params.sample_rate_hz
     k_count = u.shape[0]
-    breaks = (np.arange(k_count + 1) - 0.5) * dt
-    samples = np.vstack([u, u[-1:]]).T
-    builder = DiagramBuilder()
-    source = builder.AddNamedSystem(
-        "vehicle_motion", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(breaks, samples)))
-    mca = builder.AddNamedSystem("mca", MakeClassicalMca(params))
-    builder.Connect(source.get_output_port(), mca.GetInputPort("vehicle_motion"))
-    reference_log = LogVectorOutput(mca.GetOutputPort("platform_reference"), builder, dt)
-    tilt_log = LogVectorOutput(mca.GetOutputPort("tilt"), builder, dt)
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
+    pipeline = MakeMcaPipeline(params, u)
+    reference_log, tilt_log = pipeline.reference_log, pipeline.tilt_log
+    simulator = Simulator(pipeline.diagram)
     simulator.Initialize()
     built = time.perf_counter()
     # The log taken at t_(k+1) holds the state after the update at t_k, i.e. the answer to

@@ -3,8 +3,8 @@
 vehicle motion -> classical MCA -> IK -> joint drives (PID, PWM, motor, gearbox) -> the
 closed-loop 6RSS-R plant -> Vive platform tracker and HMD -> motion compensation (by the
 tracker and by forward kinematics of the measured joints), with loggers on every stage.
-Optional Meshcat visualisation of the plant with the MCA's reference as a ghost beside it
-(the caller owns the Meshcat instance).
+Optional Meshcat visualisation of the plant (with the massless rods drawn by RodVisuals) and
+the MCA's reference as a ghost beside it (the caller owns the Meshcat instance).
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
-    LogVectorOutput, MatrixGain, TrajectorySource, VectorLogSink)
-from pydrake.trajectories import PiecewisePolynomial
+    LogVectorOutput, MatrixGain, VectorLogSink)
 
 from sp7_drake.mca.builder import MakeClassicalMca
 from sp7_drake.mca.params import ClassicalMcaParams, neutral_position_m
+from sp7_drake.mca.pipeline import motion_source
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.plant import PlantOptions, build_plant
 from sp7_drake.systems.actuator_params import ActuatorParams
@@ -28,6 +28,7 @@ from sp7_drake.systems.actuators import JointDrives, joint_state_selector
 from sp7_drake.systems.compensation import MotionCompensation
 from sp7_drake.systems.ghost import ReferenceGhost
 from sp7_drake.systems.ik import InverseKinematics
+from sp7_drake.systems.rod_visuals import RodVisuals
 from sp7_drake.systems.vive import FramePoseSource, ViveDevice, hmd_mount, tracker_mount
 from sp7_drake.systems.vive_params import ViveParams
 
@@ -42,14 +43,6 @@ class TwinParts:
     mca_params: ClassicalMcaParams
     geometry: Sp7Geometry
     visualizer: MeshcatVisualizer | None = None
-
-
-def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
-    """A zero-order hold of the samples (K, 6), centred on t_k = k dt."""
-    k_count = values.shape[0]
-    breaks = (np.arange(k_count + 1) - 0.5) * dt
-    return TrajectorySource(PiecewisePolynomial.ZeroOrderHold(
-        breaks, np.vstack([values, values[-1:]]).T))
 
 
 def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_state):
@@ -115,6 +108,10 @@ def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         ghost = builder.AddNamedSystem("reference_ghost", ReferenceGhost(meshcat, geometry))
         builder.Connect(mca.GetOutputPort("platform_reference"),
                         ghost.GetInputPort("platform_reference"))
+        if plant_options.loop_model == "massless_rods":
+            rods = builder.AddNamedSystem("rod_visuals", RodVisuals(
+                meshcat, plant, leg_vectors(geometry), geometry.mass.rod_radius_m))
+            builder.Connect(plant.get_body_poses_output_port(), rods.GetInputPort("body_poses"))
     devices, compensation = _add_sensors(builder, plant, geometry, sensors or ViveParams(),
                                          seed, joint_state)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import pathlib
 import sys
 
@@ -19,7 +20,9 @@ outputs in DIR:
   summary.json   realtime_factor, tracking error (RMS and max, mm and deg), peak workspace
                  use, peak tilt rate and acceleration, joint torque and speed peaks and limits,
                  view error of both motion compensations, loss of tracking
-  tracking.png, joints.png
+  tracking.png   reference against the true pose per axis, and the tracking error
+  joints.png     joint torques and speeds against their limits
+  sensors.png    view error of both motion compensations, the devices' losses of tracking
 """
 
 
@@ -30,7 +33,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "the joint drives and the closed-loop multibody plant, as one Drake Diagram.",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("diagram", nargs="?", type=pathlib.Path, metavar="DIAGRAM.yaml",
-                   help="pipeline description (default: the values of diagrams/sp7_full.yaml)")
+                   help="pipeline description: the full twin (default: the values of "
+                        "diagrams/sp7_full.yaml) or the MCA alone (diagrams/sp7_mca_only.yaml)")
     source = p.add_mutually_exclusive_group()
     source.add_argument("--scenario", metavar="NAME", help="a built-in scenario")
     source.add_argument("--input", type=pathlib.Path, metavar="INPUT.csv",
@@ -61,72 +65,68 @@ def progress_bar(stream):
     return show
 
 
-def _part(base: pathlib.Path | None, name: str, loader, default):
-    if not name or base is None:
-        return default()
-    return loader(base / name)
+def _run_mca_only(parts, motion, values, duration, out: pathlib.Path) -> int:
+    """The "mca" pipeline: the MCA alone, writing the files of `sp7 mca`."""
+    from sp7_drake.mca.report import write_report
+    from sp7_drake.mca.simulate import simulate_mca
+    from sp7_drake.outputs import staged_output
+
+    if duration is not None:
+        values = values[:int(round(duration * parts.mca.sample_rate_hz))]
+    run_ = simulate_mca(parts.mca, values, t0=float(motion.t[0]))
+    with staged_output(out) as stage:
+        summary = write_report(stage, parts.mca, run_, motion.source, {"pipeline": "mca"})
+    print(f"{motion.source}: MCA only, {summary['duration_s']:.1f} s simulated at "
+          f"{summary['realtime_factor']:.0f}x real time; wrote {out}/reference.csv, "
+          "summary.json, input_vs_reference.png, tilt.png, workspace_use.png")
+    return 0
 
 
 def run(args) -> int:
-    from sp7_drake.mca.loading import load_mca_params
-    from sp7_drake.mca.params import ClassicalMcaParams
-    from sp7_drake.mechanism.geometry import Sp7Geometry
-    from sp7_drake.mechanism.loading import load_geometry
-    from sp7_drake.mechanism.plant import PlantOptions
-    from sp7_drake.motion.readers import read_motion
-    from sp7_drake.motion.scenarios import make_scenario
-    from sp7_drake.motion.signal import resample
     from sp7_drake.outputs import staged_file, staged_output
-    from sp7_drake.systems.actuator_params import ActuatorParams, load_actuator_params
-    from sp7_drake.systems.vive_params import ViveParams, load_vive_params
-    from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
+    from sp7_drake.twin.pipeline import load_pipeline_parts, pipeline_motion
     from sp7_drake.twin.report import write_twin_report
     from sp7_drake.twin.simulate import simulate_twin
 
-    config = load_pipeline(args.diagram) if args.diagram else FullPipelineConfig()
-    base = args.diagram.resolve().parent if args.diagram else None
-    mca = _part(base, config.mca_params, load_mca_params, ClassicalMcaParams)
-    geometry = _part(base, config.geometry, load_geometry, Sp7Geometry)
-    actuators = _part(base, config.actuators, load_actuator_params, ActuatorParams)
-    sensors = _part(base, config.sensors, load_vive_params, ViveParams)
+    parts = load_pipeline_parts(args.diagram)
+    config, mca = parts.config, parts.mca
     fs = mca.sample_rate_hz
-    if args.input is not None:
-        motion = resample(read_motion(args.input, args.format or "native"), fs,
-                          max_gap_s=config.source.max_gap_s)
-    elif args.scenario is not None or not config.source.file:
-        motion = make_scenario(args.scenario or config.source.scenario, fs)
-    else:
-        path = base / config.source.file
-        motion = resample(read_motion(path, config.source.format), fs,
-                          max_gap_s=config.source.max_gap_s)
+    motion = pipeline_motion(parts, args.scenario, args.input, args.format)
     values = np.vstack([motion.values, np.zeros((int(round(config.tail_s * fs)), 6))])
     duration = args.duration if args.duration is not None else (config.duration_s or None)
     if duration is not None and not 0.0 < duration <= len(values) / fs:
         raise ValueError(f"--duration must lie in (0, {len(values) / fs:g}] s, got {duration}")
+    if config.pipeline == "mca":
+        if args.meshcat or args.html is not None:
+            raise ValueError("--meshcat and --html need the full pipeline (the MCA-only "
+                             "pipeline has no plant to draw)")
+        return _run_mca_only(parts, motion, values, duration, args.out)
     meshcat = None
     if args.html is not None or args.meshcat:
         from pydrake.geometry import Meshcat
         meshcat = Meshcat()
         if args.meshcat:
             print(f"live view: {meshcat.web_url()}", flush=True)
-    run_ = simulate_twin(values, mca, geometry, actuators,
-                         PlantOptions(time_step_s=config.plant.time_step_s,
-                                      loop_model=config.plant.loop_model),
-                         duration_s=duration, log_rate_hz=config.log_rate_hz,
-                         sensors=sensors, seed=config.seed, meshcat=meshcat,
+    run_ = simulate_twin(values, parts.commanded_mca, parts.geometry, parts.actuators,
+                         parts.plant_options, duration_s=duration,
+                         log_rate_hz=config.log_rate_hz, sensors=parts.sensors,
+                         seed=config.seed, meshcat=meshcat,
                          progress=progress_bar(sys.stderr),
                          realtime_rate=1.0 if args.meshcat else 0.0)
     with staged_output(args.out) as stage:
-        summary = write_twin_report(stage, mca, actuators, run_, motion.source,
-                                    {"plant": {"time_step_s": config.plant.time_step_s,
-                                               "loop_model": config.plant.loop_model}})
+        summary = write_twin_report(
+            stage, mca, parts.actuators, run_, motion.source,
+            {"pipeline": "full",
+             "plant": {"time_step_s": config.plant.time_step_s,
+                       "loop_model": config.plant.loop_model},
+             "tracking_margin": dataclasses.asdict(config.tracking_margin)})
     e = summary["tracking_error"]
     print(f"{motion.source}: {summary['duration_s']:.1f} s simulated at "
           f"{summary['realtime_factor']:.1f}x real time; tracking error RMS "
           f"{e['position_rms_mm']:.2f} mm / {e['orientation_rms_deg']:.3f} deg "
           f"(max {e['position_max_mm']:.2f} mm / {e['orientation_max_deg']:.3f} deg); "
           f"limits {'respected' if summary['limits_respected'] else 'EXCEEDED'}")
-    if meshcat is not None:
+    if args.html is not None:
         with staged_file(args.html) as stage:
             stage.write_text(meshcat.StaticHtml())
         print(f"wrote the replay {args.html} (open it in a browser)")
@@ -139,17 +139,18 @@ def run(args) -> int:
               f"{v['tracker']['orientation_rms_deg']:.2f} deg, by FK {v['fk']['position_rms_mm']:.1f}"
               f" mm / {v['fk']['orientation_rms_deg']:.2f} deg")
     print(f"wrote {args.out}/reference.csv, platform.csv, joints.csv, sensors.csv, summary.json, "
-          "tracking.png, joints.png")
+          "tracking.png, joints.png, sensors.png")
     return 0
 
 
 def add_diagram_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
-        "diagram", help="draw the twin's Diagram (Graphviz)",
-        description="Write the Drake Diagram of the digital twin as Graphviz source (.dot) or, "
+        "diagram", help="draw a pipeline's Diagram (Graphviz)",
+        description="Write the Drake Diagram of a pipeline (the digital twin or the MCA alone) as Graphviz source (.dot) or, "
                     "with the Graphviz `dot` program installed, as SVG.")
     p.add_argument("diagram", nargs="?", type=pathlib.Path, metavar="DIAGRAM.yaml",
-                   help="pipeline description (default: the values of diagrams/sp7_full.yaml)")
+                   help="pipeline description: the full twin (default: the values of "
+                        "diagrams/sp7_full.yaml) or the MCA alone (diagrams/sp7_mca_only.yaml)")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.svg|FILE.dot")
     p.add_argument("--depth", type=int, default=1, help="nesting levels to expand (default 1)")
     return p
@@ -159,21 +160,14 @@ def run_diagram(args) -> int:
     import shutil
     import subprocess
 
-    from sp7_drake.mca.params import ClassicalMcaParams
-    from sp7_drake.mechanism.geometry import Sp7Geometry
-    from sp7_drake.mechanism.plant import PlantOptions
     from sp7_drake.outputs import staged_file
-    from sp7_drake.systems.actuator_params import ActuatorParams
-    from sp7_drake.twin.builder import MakeSp7Twin
-    from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
+    from sp7_drake.twin.pipeline import MakePipelineDiagram, load_pipeline_parts
 
     if args.out.suffix not in (".svg", ".dot"):
         raise ValueError(f"--out must end in .svg or .dot, got {args.out.name}")
-    config = load_pipeline(args.diagram) if args.diagram else FullPipelineConfig()
-    parts = MakeSp7Twin(np.zeros((2, 6)), ClassicalMcaParams(), Sp7Geometry(), ActuatorParams(),
-                        PlantOptions(time_step_s=config.plant.time_step_s,
-                                     loop_model=config.plant.loop_model), 1.0 / config.log_rate_hz)
-    dot = parts.diagram.GetGraphvizString(max_depth=args.depth)
+    parts = load_pipeline_parts(args.diagram)
+    diagram = MakePipelineDiagram(parts, np.zeros((2, 6)))
+    dot = diagram.GetGraphvizString(max_depth=args.depth)
     with staged_file(args.out) as stage:
         if args.out.suffix == ".dot":
             stage.write_text(dot)

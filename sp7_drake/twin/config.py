@@ -8,9 +8,12 @@ import dataclasses
 import pathlib
 
 from sp7_drake.config import Problem, load_typed
+from sp7_drake.mca.params import ROTATION_AXES, TRANSLATION_AXES, ClassicalMcaParams
+from sp7_drake.mca.validate import check
 
 LOOP_MODELS = ("rods", "massless_rods")
 MOTION_FORMATS = ("native", "xplane-sp7")
+PIPELINES = ("full", "mca")
 
 
 @dataclasses.dataclass
@@ -32,15 +35,30 @@ class PlantConfig:
 
 
 @dataclasses.dataclass
-class FullPipelineConfig:
-    """Source -> MCA -> IK -> drives -> plant -> sensors, and what to log."""
+class TrackingMargin:
+    """Room kept between the box the MCA commands and the prescribed box, for the plant's
+    tracking error: the true pose stays inside the prescribed box when the MCA drives its
+    reference to the (shrunk) boundary."""
 
+    position_mm: float = 1.5
+    orientation_deg: float = 0.15
+
+
+@dataclasses.dataclass
+class FullPipelineConfig:
+    """Source -> MCA -> IK -> drives -> plant -> sensors, and what to log.
+
+    pipeline "mca" stops after the MCA (source -> MCA -> loggers); the mechanism, actuator,
+    sensor, plant, margin and seed fields are then unused."""
+
+    pipeline: str = "full"
     source: SourceConfig = dataclasses.field(default_factory=SourceConfig)
     mca_params: str = "classical_mca.yaml"
     geometry: str = "sp7_geometry.yaml"
     actuators: str = "sp7_actuators.yaml"
     sensors: str = "sp7_sensors.yaml"
     plant: PlantConfig = dataclasses.field(default_factory=PlantConfig)
+    tracking_margin: TrackingMargin = dataclasses.field(default_factory=TrackingMargin)
     seed: int = 0
     duration_s: float = 0.0       # simulated time [s]; 0 = the whole input
     tail_s: float = 0.0           # rest appended after the input [s] (watch the washout)
@@ -50,6 +68,12 @@ class FullPipelineConfig:
 def problems_of(c: FullPipelineConfig) -> list[Problem]:
     """Every reason why c cannot run."""
     problems = []
+    if c.pipeline not in PIPELINES:
+        problems.append(Problem("pipeline", f"must be one of {PIPELINES}"))
+    if not 0.0 <= c.tracking_margin.position_mm <= 10.0:
+        problems.append(Problem("tracking_margin.position_mm", "must lie in [0, 10] mm"))
+    if not 0.0 <= c.tracking_margin.orientation_deg <= 1.0:
+        problems.append(Problem("tracking_margin.orientation_deg", "must lie in [0, 1] deg"))
     if c.source.format not in MOTION_FORMATS:
         problems.append(Problem("source.format", f"must be one of {MOTION_FORMATS}"))
     if not c.source.file and not c.source.scenario:
@@ -70,3 +94,21 @@ def load_pipeline(path: str | pathlib.Path) -> FullPipelineConfig:
     """The pipeline described by path (fields it leaves out keep the defaults)."""
     return load_typed(path, FullPipelineConfig, defaults=FullPipelineConfig(),
                       validate=problems_of)
+
+
+def commanded_params(params: ClassicalMcaParams, margin: TrackingMargin) -> ClassicalMcaParams:
+    """params with the workspace box shrunk by margin on every side: what the MCA inside the
+    twin commands. Raises ParameterError if the shrunk box leaves the MCA no valid room."""
+    box = params.workspace
+
+    def shrink(interval, by):
+        return [interval[0] + by, interval[1] - by]
+
+    shrunk = dataclasses.replace(
+        box, **{f"{a}_mm": shrink(getattr(box, f"{a}_mm"), margin.position_mm)
+                for a in TRANSLATION_AXES},
+        **{f"{a}_deg": shrink(getattr(box, f"{a}_deg"), margin.orientation_deg)
+           for a in ROTATION_AXES})
+    return check(dataclasses.replace(params, workspace=shrunk),
+                 f"MCA parameters with the tracking margin ({margin.position_mm} mm, "
+                 f"{margin.orientation_deg} deg)")

@@ -1,4 +1,5 @@
-"""The files of `sp7 simulate`: reference.csv, platform.csv, joints.csv, summary.json, plots."""
+"""The files of `sp7 simulate`: reference.csv, platform.csv, joints.csv, sensors.csv,
+summary.json and the figures tracking.png, joints.png, sensors.png."""
 
 from __future__ import annotations
 
@@ -34,19 +35,25 @@ SENSOR_COLUMNS = (("t",) + tuple(f"tracker_{c}" for c in ("x", "y", "z", "qw", "
                      "view_error_fk_m", "view_error_fk_rad"))
 
 
+def _settled(flag: np.ndarray) -> np.ndarray:
+    # The compensation reads the devices one update late: a sample counts once the device
+    # has been tracking for the two log samples before it as well.
+    ok = flag > 0.5
+    return ok & np.r_[False, ok[:-1]] & np.r_[False, False, ok[:-2]]
+
+
+def view_error_valid(run: TwinRun) -> tuple[np.ndarray, np.ndarray]:
+    """Masks (K,) of the samples where compensation (a) and (b) had fresh device data."""
+    return (_settled(run.tracker_tracking) & _settled(run.hmd_tracking),
+            _settled(run.hmd_tracking))
+
+
 def view_error_summary(run: TwinRun) -> dict:
     """RMS and max of the HMD-in-platform error of compensation (a) by the Vive tracker and
     (b) by forward kinematics, over the samples where the devices it uses were tracking."""
     out = {}
 
-    def settled(flag):
-        # The compensation reads the devices one update late: a sample counts once the
-        # device has been tracking for the two log samples before it as well.
-        ok = flag > 0.5
-        return ok & np.r_[False, ok[:-1]] & np.r_[False, False, ok[:-2]]
-
-    valid_a = settled(run.tracker_tracking) & settled(run.hmd_tracking)
-    valid_b = settled(run.hmd_tracking)
+    valid_a, valid_b = view_error_valid(run)
     for name, cols, valid in (("tracker", (0, 1), valid_a), ("fk", (2, 3), valid_b)):
         position, angle = run.view_error[valid, cols[0]], run.view_error[valid, cols[1]]
         if position.size == 0:
@@ -145,6 +152,48 @@ def joints_figure(actuators: ActuatorParams, run: TwinRun, title: str) -> plt.Fi
     return fig
 
 
+def _shade_losses(ax, t: np.ndarray, tracking: np.ndarray, colour: str, label: str) -> None:
+    """Shade the spans where a device held its last sample (loss of tracking)."""
+    lost = tracking < 0.5
+    edges = np.flatnonzero(np.diff(np.r_[0, lost.astype(int), 0]))
+    for n, (a, b) in enumerate(zip(edges[0::2], edges[1::2])):
+        ax.axvspan(t[a], t[min(b, len(t) - 1)], color=colour, alpha=0.25, lw=0,
+                   label=label if n == 0 else None)
+
+
+def sensors_figure(run: TwinRun, title: str) -> plt.Figure:
+    """The sensor stage: the view error of motion compensation (a) by the Vive tracker and
+    (b) by forward kinematics of the measured joints, with the devices' losses of tracking."""
+    fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+    valid_a, valid_b = view_error_valid(run)
+    for ax, col, scale, unit in ((top, 0, 1e3, "view position error [mm]"),
+                                 (middle, 1, math.degrees(1), "view orientation error [deg]")):
+        # Samples without fresh device data are left as gaps (NaN).
+        ax.plot(run.t, np.where(valid_a, run.view_error[:, col] * scale, np.nan),
+                color="tab:orange", lw=0.8, label="(a) by the Vive tracker")
+        ax.plot(run.t, np.where(valid_b, run.view_error[:, col + 2] * scale, np.nan),
+                color="tab:blue", lw=0.8, label="(b) by FK of the crank angles")
+        ax.set_ylabel(unit)
+        ax.grid(alpha=0.3)
+    top.legend(loc="upper right", fontsize=8)
+    bottom.step(run.t, run.tracker_tracking + 2.0, where="post", color="tab:orange", lw=0.8,
+                label="tracker")
+    bottom.step(run.t, run.hmd_tracking, where="post", color="tab:green", lw=0.8, label="HMD")
+    _shade_losses(bottom, run.t, run.tracker_tracking, "tab:orange", "tracker lost")
+    _shade_losses(bottom, run.t, run.hmd_tracking, "tab:green", "HMD lost")
+    bottom.legend(loc="center right", fontsize=8)
+    bottom.set_yticks([0, 1, 2, 3], ["HMD lost", "HMD ok", "tracker lost", "tracker ok"])
+    bottom.set_ylim(-0.3, 3.3)
+    bottom.set_xlabel("t [s]")
+    bottom.grid(alpha=0.3)
+    loss = 100.0 * (1.0 - run.tracker_tracking.mean()), 100.0 * (1.0 - run.hmd_tracking.mean())
+    bottom.set_title(f"loss of tracking: tracker {loss[0]:.2f} %, HMD {loss[1]:.2f} %",
+                     fontsize=9)
+    fig.suptitle(title + ": motion compensation (HMD pose in the platform frame)")
+    fig.tight_layout()
+    return fig
+
+
 def write_twin_report(folder: pathlib.Path, params: ClassicalMcaParams,
                       actuators: ActuatorParams, run: TwinRun, source: str, extra: dict) -> dict:
     """Write every file of the run into folder; return the summary."""
@@ -162,8 +211,10 @@ def write_twin_report(folder: pathlib.Path, params: ClassicalMcaParams,
                delimiter=",", header=",".join(JOINT_COLUMNS), comments="", fmt=fmt)
     summary = {"source": source, **twin_summary(params, actuators, run), **extra}
     (folder / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n")
-    for name, fig in (("tracking.png", tracking_figure(run, f"SP7 twin: {source}")),
-                      ("joints.png", joints_figure(actuators, run, f"SP7 twin: {source}"))):
+    title = f"SP7 twin: {source}"
+    for name, fig in (("tracking.png", tracking_figure(run, title)),
+                      ("joints.png", joints_figure(actuators, run, title)),
+                      ("sensors.png", sensors_figure(run, title))):
         fig.savefig(folder / name, dpi=110)
         plt.close(fig)
     return summary

@@ -1,0 +1,95 @@
+"""A pipeline YAML (diagrams/sp7_full.yaml, diagrams/sp7_mca_only.yaml) -> its parts, its
+vehicle motion and its Diagram. Builds, never simulates and never starts a viewer."""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+
+import numpy as np
+from pydrake.systems.framework import Diagram
+
+from sp7_drake.mca.loading import load_mca_params
+from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mca.pipeline import MakeMcaPipeline
+from sp7_drake.mechanism.geometry import Sp7Geometry
+from sp7_drake.mechanism.loading import load_geometry
+from sp7_drake.mechanism.plant import PlantOptions
+from sp7_drake.motion.readers import read_motion
+from sp7_drake.motion.scenarios import make_scenario
+from sp7_drake.motion.signal import MotionSignal, resample
+from sp7_drake.systems.actuator_params import ActuatorParams, load_actuator_params
+from sp7_drake.systems.vive_params import ViveParams, load_vive_params
+from sp7_drake.twin.config import FullPipelineConfig, commanded_params, load_pipeline
+
+
+@dataclasses.dataclass(frozen=True)
+class PipelineParts:
+    """A pipeline description with every file it names loaded and validated."""
+
+    config: FullPipelineConfig
+    folder: pathlib.Path | None   # the YAML's folder (file fields are relative to it)
+    mca: ClassicalMcaParams       # as prescribed: the box the run is judged against
+    geometry: Sp7Geometry
+    actuators: ActuatorParams
+    sensors: ViveParams
+
+    @property
+    def commanded_mca(self) -> ClassicalMcaParams:
+        """The MCA parameters the twin runs: the box shrunk by the tracking margin."""
+        return commanded_params(self.mca, self.config.tracking_margin)
+
+    @property
+    def plant_options(self) -> PlantOptions:
+        return PlantOptions(time_step_s=self.config.plant.time_step_s,
+                            loop_model=self.config.plant.loop_model)
+
+
+def _part(folder: pathlib.Path | None, name: str, loader, default):
+    if not name or folder is None:
+        return default()
+    return loader(folder / name)
+
+
+def load_pipeline_parts(path: str | pathlib.Path | None = None) -> PipelineParts:
+    """The pipeline of path (None: the built-in defaults, i.e. diagrams/sp7_full.yaml)."""
+    if path is None:
+        return PipelineParts(FullPipelineConfig(), None, ClassicalMcaParams(), Sp7Geometry(),
+                             ActuatorParams(), ViveParams())
+    path = pathlib.Path(path)
+    config = load_pipeline(path)
+    folder = path.resolve().parent
+    full = config.pipeline == "full"
+    return PipelineParts(
+        config, folder, _part(folder, config.mca_params, load_mca_params, ClassicalMcaParams),
+        _part(folder, config.geometry if full else "", load_geometry, Sp7Geometry),
+        _part(folder, config.actuators if full else "", load_actuator_params, ActuatorParams),
+        _part(folder, config.sensors if full else "", load_vive_params, ViveParams))
+
+
+def pipeline_motion(parts: PipelineParts, scenario: str | None = None,
+                    input_path: pathlib.Path | None = None,
+                    input_format: str | None = None) -> MotionSignal:
+    """The vehicle motion at the MCA rate: input_path or scenario if given (command-line
+    overrides), else the description's source (its file wins over its scenario)."""
+    source, fs = parts.config.source, parts.mca.sample_rate_hz
+    if input_path is not None:
+        return resample(read_motion(input_path, input_format or "native"), fs,
+                        max_gap_s=source.max_gap_s)
+    if scenario is not None or not source.file:
+        return make_scenario(scenario or source.scenario, fs)
+    return resample(read_motion(parts.folder / source.file, source.format), fs,
+                    max_gap_s=source.max_gap_s)
+
+
+def MakePipelineDiagram(parts: PipelineParts, vehicle_motion: np.ndarray,
+                        meshcat=None) -> Diagram:
+    """The Diagram the description asks for, fed by vehicle_motion (K, 6) at the MCA rate:
+    the MCA alone, or the whole twin (with Meshcat drawing if a meshcat is given)."""
+    if parts.config.pipeline == "mca":
+        return MakeMcaPipeline(parts.mca, vehicle_motion).diagram
+    from sp7_drake.twin.builder import MakeSp7Twin
+
+    return MakeSp7Twin(vehicle_motion, parts.commanded_mca, parts.geometry, parts.actuators,
+                       parts.plant_options, 1.0 / parts.config.log_rate_hz, meshcat,
+                       parts.sensors, parts.config.seed).diagram
