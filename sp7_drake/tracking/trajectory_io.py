@@ -1,0 +1,114 @@
+"""Pose trajectories of a tracked device or of its reference system as CSV files.
+
+Format: header ``t,x,y,z,qw,qx,qy,qz`` (exactly these columns, mapped by name as in the
+motion files), ``t`` [s] strictly increasing, position x, y, z [m] and unit quaternion
+qw, qx, qy, qz of the device frame in the system's world frame. At least ``MIN_SAMPLES`` rows
+(the thesis asks for N > 32 samples). Reading rules (blank lines, quoting, number syntax):
+``sp7_drake.motion.table``.
+
+Every problem raises ``TrajectoryInputError`` with the file, the line (1 = header) and the
+reason, e.g. ``runs/vive.csv:7: column 'qx' is not a number: 'abc'``.
+"""
+
+import dataclasses
+import os
+
+import numpy as np
+
+from sp7_drake.motion.errors import MotionInputError
+from sp7_drake.motion.table import read_table
+
+TRAJECTORY_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
+"""Header of a trajectory file, in the order it is written."""
+MIN_SAMPLES = 33
+"""Least number of data rows accepted (N > 32)."""
+QUATERNION_NORM_TOLERANCE = 1e-3
+"""Largest accepted | ||q|| - 1 | of a row's quaternion; accepted ones are normalised."""
+
+
+class TrajectoryInputError(ValueError):
+    """A trajectory file cannot be used.
+
+    Attributes:
+        path: the file as given by the caller (``str``).
+        line: 1-based physical line number (1 = the header line), or ``None`` when the problem
+            is not tied to one line (missing or empty file, too few rows).
+        reason: what is wrong, in words.
+
+    ``str(err)`` is ``"<path>:<line>: <reason>"``, or ``"<path>: <reason>"`` without a line.
+    """
+
+    def __init__(self, path: str | os.PathLike, line: int | None, reason: str):
+        path = os.fspath(path)
+        path = path.decode(errors="replace") if isinstance(path, bytes) else path
+        super().__init__(path, line, reason)
+        self.path = path
+        self.line = line
+        self.reason = reason
+
+    def __str__(self) -> str:
+        if self.line is None:
+            return f"{self.path}: {self.reason}"
+        return f"{self.path}:{self.line}: {self.reason}"
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A pose trajectory.
+
+    Attributes:
+        t: (K,) sample times [s], strictly increasing.
+        poses: (K, 7) x, y, z [m] and unit quaternion qw, qx, qy, qz.
+        source: the file it was read from.
+    """
+
+    t: np.ndarray
+    poses: np.ndarray
+    source: str
+
+
+def read_trajectory(path: str | os.PathLike) -> Trajectory:
+    """Read a trajectory file (see the module docstring); quaternions come back normalised.
+
+    Raises:
+        TrajectoryInputError: for every problem, with the line when there is one.
+    """
+    try:
+        table = read_table(path, TRAJECTORY_COLUMNS, min_rows=MIN_SAMPLES)
+    except MotionInputError as e:
+        raise TrajectoryInputError(e.path, e.line, e.reason) from None
+    t = table.data[:, 0]
+    bad = np.flatnonzero(np.diff(t) <= 0.0)
+    if bad.size:
+        k = bad[0] + 1
+        raise TrajectoryInputError(path, int(table.lines[k]),
+                                   f"column 't' does not increase strictly "
+                                   f"({float(t[k])!r} s after {float(t[k - 1])!r} s)")
+    poses = table.data[:, 1:]
+    norm = np.linalg.norm(poses[:, 3:7], axis=1)
+    bad = np.flatnonzero(np.abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE)
+    if bad.size:
+        k = bad[0]
+        raise TrajectoryInputError(
+            path, int(table.lines[k]),
+            f"quaternion (qw, qx, qy, qz) has norm {norm[k]:.6g}, not 1 "
+            f"(tolerance {QUATERNION_NORM_TOLERANCE:g})")
+    poses = poses.copy()
+    poses[:, 3:7] /= norm[:, None]
+    return Trajectory(t=t.copy(), poses=poses, source=os.fspath(path))
+
+
+def write_trajectory(path: str | os.PathLike, t, poses) -> None:
+    """Write t (K,) [s] and poses (K, 7) in the trajectory format (numbers as %.9g).
+
+    Raises:
+        ValueError: the shapes do not match or a value is not finite.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    poses = np.asarray(poses, dtype=np.float64)
+    if t.ndim != 1 or poses.shape != (t.size, 7):
+        raise ValueError(f"expected t (K,) and poses (K, 7), got {t.shape} and {poses.shape}")
+    if not (np.isfinite(t).all() and np.isfinite(poses).all()):
+        raise ValueError("t and poses must be finite")
+    np.savetxt(path, np.column_stack([t, poses]), fmt="%.9g", delimiter=",",
+               header=",".join(TRAJECTORY_COLUMNS), comments="")
