@@ -81,6 +81,8 @@ def _parser() -> argparse.ArgumentParser:
     workspace_cli.add_parser(sub)
     twin_cli.add_parser(sub)
     twin_cli.add_diagram_parser(sub)
+    from sp7_drake.tracking import cli as tracking_cli
+    tracking_cli.add_parser(sub)
 
     sub.add_parser("scenarios", help="list the built-in scenarios",
                    description="List the built-in synthetic vehicle motions for `sp7 mca "
@@ -192,9 +194,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "mca":
         _check_mca_args(parser, args)
     from sp7_drake.mechanism import workspace_cli
+    from sp7_drake.tracking import cli as tracking_cli
     from sp7_drake.twin import cli as twin_cli
 
-    handlers = {"mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk,
+    handlers = {"vive-eval": tracking_cli.run, "mca": _run_mca, "scenarios": _run_scenarios, "ik": _run_ik, "fk": _run_fk,
                 "workspace": workspace_cli.run, "simulate": twin_cli.run,
                 "diagram": twin_cli.run_diagram}
     try:
@@ -206,7 +209,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ValueError as e:
-        if args.command not in ("simulate", "diagram"):
+        if args.command not in ("simulate", "diagram", "vive-eval"):
             raise
         print(f"error: {e}", file=sys.stderr)  # an unusable --duration or scenario name
         return EXIT_BAD_INPUT

@@ -1,4 +1,5 @@
-"""The Vive sensor model: parameters, noise statistics, repeatability, latency, loss."""
+"""The Vive sensor model: parameters, noise statistics, repeatability, latency, loss; the
+LeafSystem equals the trajectory model."""
 
 import math
 import pathlib
@@ -12,9 +13,8 @@ from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.analysis import Simulator
 
 from sp7_drake.config import ParameterError
-from sp7_drake.systems.vive import (IDENTITY_POSE, FramePoseSource, ViveDevice, bias,
-                                    delay_samples, loss_probability, measure, pose_to_transform,
-                                    sample_noise, sigmas)
+from sp7_drake.systems import vive_model
+from sp7_drake.systems.vive import IDENTITY_POSE, FramePoseSource, ViveDevice, pose_to_transform
 from sp7_drake.systems.vive_params import (DeviceParams, ViveParams, check_vive_params,
                                            load_vive_params, problems_of)
 
@@ -22,10 +22,10 @@ SENSORS = pathlib.Path(__file__).resolve().parents[1] / "diagrams" / "sp7_sensor
 
 
 def quiet(**changes) -> DeviceParams:
-    """A device without noise or bias (loss and timing as given)."""
-    base = dict(position_sigma_mm=0.0, orientation_sigma_deg=0.0, position_bias_sigma_mm=0.0,
-                orientation_bias_sigma_deg=0.0, position_gain_mm_per_m_s=0.0,
-                orientation_gain_deg_per_m_s=0.0)
+    """A device without noise, distortion or loss (timing as given)."""
+    base = dict(position_sigma_mm=0.0, orientation_sigma_deg=0.0, position_gain_mm_per_m_s=0.0,
+                orientation_gain_deg_per_m_s=0.0, distortion_position_mm=0.0,
+                distortion_orientation_deg=0.0, loss_knee_percent=0.0)
     base.update(changes)
     return DeviceParams(**base)
 
@@ -37,10 +37,10 @@ def test_yaml_holds_the_defaults():
 
 def test_bad_parameters_are_named(tmp_path):
     p = ViveParams()
-    p.tracker.loss_probability = [0.0]
+    p.tracker.gross_error_m = [2.0, 1.0]
     p.hmd.rate_hz = 0.0
     fields = {q.field for q in problems_of(p)}
-    assert fields == {"tracker.loss_probability", "hmd.rate_hz"}
+    assert fields == {"tracker.gross_error_m", "hmd.rate_hz"}
     with pytest.raises(ParameterError, match="hmd.rate_hz"):
         check_vive_params(p)
     f = tmp_path / "s.yaml"
@@ -49,40 +49,79 @@ def test_bad_parameters_are_named(tmp_path):
         load_vive_params(f)
 
 
-@pytest.mark.parametrize("device", ["tracker", "hmd"])
-def test_static_noise_rmse_matches_table(device):
-    """RMSE of the 3-D error over 20000 samples within 5 % of sigma*sqrt(3) = Table 4.3 RMSE."""
+def test_counter_based_normals_are_standard_and_order_free():
+    n = vive_model.normals(7, 1, 0, np.arange(100_000), 6)
+    assert np.all(np.abs(n.mean(axis=0)) < 4.0 / math.sqrt(n.shape[0]))
+    assert np.allclose(n.std(axis=0), 1.0, atol=0.01)
+    assert abs(np.corrcoef(n[:, 0], n[:, 1])[0, 1]) < 0.01
+    backward = vive_model.normals(7, 1, 0, np.arange(99, -1, -1), 6)[::-1]
+    assert np.array_equal(n[:100], backward)
+    assert not np.array_equal(n[:10], vive_model.normals(8, 1, 0, np.arange(10), 6))
+    assert not np.array_equal(n[:10], vive_model.normals(7, 2, 0, np.arange(10), 6))
+
+
+@pytest.mark.parametrize("device", ["tracker", "controller", "hmd"])
+@pytest.mark.parametrize("speed", [0.0, 0.4])
+def test_white_noise_converges_to_its_sigma(device, speed):
+    """Without distortion and loss, the per-axis error spread is sigma(v) (within 2 %)."""
     p = getattr(ViveParams(), device)
-    draws = [sample_noise(p, 7, 1, k, 0.0) for k in range(20000)]
-    pos = np.array([d[0] for d in draws])
-    ang = np.array([d[1] for d in draws])
-    rmse_pos_mm = 1e3 * math.sqrt(np.mean(np.sum(pos**2, axis=1)))
-    rmse_ang_deg = math.degrees(math.sqrt(np.mean(np.sum(ang**2, axis=1))))
-    assert rmse_pos_mm == pytest.approx(p.position_sigma_mm * math.sqrt(3), rel=0.05)
-    assert rmse_ang_deg == pytest.approx(p.orientation_sigma_deg * math.sqrt(3), rel=0.05)
-    assert np.all(np.abs(pos.mean(axis=0)) < 4 * p.position_sigma_mm * 1e-3 / math.sqrt(20000))
+    p = DeviceParams(**{**p.__dict__, "distortion_position_mm": 0.0,
+                        "distortion_orientation_deg": 0.0, "loss_knee_percent": 0.0,
+                        "latency_s": 0.0})
+    k = 40_000
+    truth = np.tile(IDENTITY_POSE, (k, 1))
+    reported, valid = vive_model.measure_trajectory(p, truth, np.full(k, speed), 3, 0)
+    sp, sr = vive_model.sigmas(p, speed)
+    assert valid.all()
+    assert np.allclose(reported[:, :3].std(axis=0), sp, rtol=0.02)
+    angles = 2.0 * reported[:, 4:7]              # small rotation vector = 2 q_xyz
+    assert np.allclose(angles.std(axis=0), sr, rtol=0.02)
+    assert np.all(np.abs(reported[:, :3].mean(axis=0)) < 4 * sp / math.sqrt(k))
 
 
-def test_noise_grows_with_speed():
+def test_distortion_field_has_its_scale_and_correlation_length():
+    p = quiet(distortion_position_mm=2.0, distortion_length_m=0.2, distortion_seed=5)
+    field = vive_model.DistortionField(p)
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-3.0, 3.0, (20_000, 3))
+    d_p, _ = field(points)
+    assert 1e3 * d_p.std() == pytest.approx(2.0, rel=0.2)
+    near, _ = field(points + 0.01)
+    far, _ = field(points + 1.0)
+    # correlation exp(-|dp|^2 / 2L^2): ~1 at 1.7 cm, ~0 at 1.7 m (64 random features leave
+    # a residual correlation of order 1/sqrt(64))
+    assert np.corrcoef(d_p[:, 0], near[:, 0])[0, 1] > 0.95
+    assert abs(np.corrcoef(d_p[:, 0], far[:, 0])[0, 1]) < 0.25
+    assert np.array_equal(field(points[:5])[0], vive_model.DistortionField(p)(points[:5])[0])
+
+
+def test_loss_share_follows_the_law_at_steady_speed():
     p = ViveParams().tracker
-    sp, sr = sigmas(p, 0.5)
-    assert sp == pytest.approx((0.309 + 26.6 * 0.5) * 1e-3)
-    pos = np.array([sample_noise(p, 3, 0, k, 0.5)[0] for k in range(5000)])
-    assert math.sqrt(np.mean(pos**2)) == pytest.approx(sp, rel=0.05)
+    k = 200_000
+    for speed in (0.0, 0.15, 0.5):
+        _, valid = vive_model.measure_trajectory(p, np.tile(IDENTITY_POSE, (k, 1)),
+                                                 np.full(k, speed), 11, 0)
+        expected = float(vive_model.loss_fraction(p, speed))
+        lost = 1.0 - valid[vive_model.delay_samples(p):].mean()
+        # losses last D samples, so the count of independent events is k * share / D
+        events = max(k * expected / vive_model.loss_duration_samples(p), 1.0)
+        assert abs(lost - expected) <= 4 * expected / math.sqrt(events) + 1e-12
+    assert float(vive_model.loss_fraction(p, 0.0)) == 0.0
+    assert np.all(np.diff(vive_model.loss_fraction(p, np.linspace(0, 2, 50))) >= 0.0)
 
 
-def test_same_seed_repeats_other_seed_differs_order_free():
+def test_lost_samples_report_a_gross_error_within_its_range():
     p = ViveParams().tracker
-    forward = [sample_noise(p, 11, 0, k, 0.2) for k in range(50)]
-    backward = [sample_noise(p, 11, 0, k, 0.2) for k in reversed(range(50))][::-1]
-    for a, b in zip(forward, backward):
-        assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1]) and a[2] == b[2]
-    other_seed = sample_noise(p, 12, 0, 0, 0.2)
-    other_device = sample_noise(p, 11, 1, 0, 0.2)
-    assert not np.array_equal(forward[0][0], other_seed[0])
-    assert not np.array_equal(forward[0][0], other_device[0])
-    assert np.array_equal(bias(p, 11, 0)[0], bias(p, 11, 0)[0])
-    assert not np.array_equal(bias(p, 11, 0)[0], bias(p, 12, 0)[0])
+    k = 20_000
+    truth = np.tile(IDENTITY_POSE, (k, 1))
+    reported, valid = vive_model.measure_trajectory(p, truth, np.full(k, 0.8), 2, 0)
+    delay = vive_model.delay_samples(p)
+    error = np.linalg.norm(reported[delay:, :3] - truth[delay:, :3], axis=1)
+    lost = ~valid[delay:]
+    assert lost.any()
+    assert np.all(error[lost] >= p.gross_error_m[0] - 0.05)
+    assert np.all(error[lost] <= p.gross_error_m[1] + 0.1)
+    assert np.all(error[~lost] < 0.2)
 
 
 def _run(system, pose_of_time, times, speed=0.0):
@@ -102,7 +141,7 @@ def _run(system, pose_of_time, times, speed=0.0):
 
 def test_latency_is_whole_periods_and_exact():
     p = quiet(rate_hz=100.0, latency_s=0.03)
-    assert delay_samples(p) == 3
+    assert vive_model.delay_samples(p) == 3
     a = IDENTITY_POSE.copy()
     b = IDENTITY_POSE.copy()
     b[0] = 0.1
@@ -120,34 +159,29 @@ def test_zero_latency_is_sample_and_hold():
     assert out[0][1] == 1.0
 
 
-def test_loss_holds_last_sample_and_follows_speed():
+def test_device_system_equals_the_trajectory_model_and_holds_on_loss():
     p = ViveParams().tracker
-    speed = 0.84472
-    system = ViveDevice(p, seed=5, device_id=0)
-    times = [0.005 + 0.01 * k for k in range(3, 400)]
-    out = _run(system, lambda t: IDENTITY_POSE, times, speed=speed)
-    flags = np.array([f for _, f in out])
-    for (prev, _), (pose, flag) in zip(out, out[1:]):
-        if flag == 0.0:
-            assert np.array_equal(pose, prev)
-        else:
-            assert not np.array_equal(pose, prev)
-    n = len(flags)
-    expected = loss_probability(p, speed)
-    assert expected == pytest.approx(0.337519)
-    assert abs(np.mean(flags == 0.0) - expected) < 4 * math.sqrt(expected * (1 - expected) / n)
-    # The pure function: the loss share at each speed of the table follows the table.
-    for v, q in [(0.0, 0.0), (0.24759, 0.074551), (0.48401, 0.156401)]:
-        lost = np.mean([sample_noise(p, 9, 0, k, v)[2] for k in range(4000)])
-        assert abs(lost - q) <= 4 * math.sqrt(q * (1 - q) / 4000) + 1e-12
-
-
-def test_measure_applies_bias_and_noise_in_device_frame():
-    p = quiet(position_bias_sigma_mm=2.0)
-    true = IDENTITY_POSE.copy()
-    pose, lost = measure(p, 4, 0, 0, true, 0.0)
-    assert not lost
-    assert np.allclose(pose[:3], bias(p, 4, 0)[0]) and np.allclose(pose[3:], [1, 0, 0, 0])
+    k = 300
+    truth = np.tile(IDENTITY_POSE, (k, 1))
+    truth[:, 0] = np.linspace(0.0, 0.9, k)
+    speed = 0.9
+    reported, valid = vive_model.measure_trajectory(p, truth, np.full(k, speed), 3, 0)
+    system = ViveDevice(p, 3, 0)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("true_velocity").FixValue(context, [0, 0, 0, speed, 0, 0])
+    port = system.GetInputPort("true_pose").FixValue(context, truth[0])
+    simulator = Simulator(system, context)
+    poses, flags = [], []
+    for i in range(k):
+        port.GetMutableData().set_value(truth[i])
+        simulator.AdvanceTo(0.01 * i + 0.005)
+        poses.append(system.GetOutputPort("measured_pose").Eval(context).copy())
+        flags.append(system.GetOutputPort("tracking").Eval(context)[0] > 0.5)
+    poses, flags = np.array(poses), np.array(flags)
+    assert np.array_equal(flags, valid) and (~valid[2:]).any()
+    assert np.allclose(poses[valid], reported[valid], atol=1e-15)
+    for i in np.flatnonzero(~flags[1:]) + 1:      # a lost sample holds the last valid one
+        assert np.array_equal(poses[i], poses[i - 1])
 
 
 def test_frame_pose_source_matches_plant():

@@ -1,18 +1,11 @@
-"""Vive Lighthouse device model: pure per-sample functions and the ViveDevice LeafSystem.
+"""The ViveDevice LeafSystem (the model: sp7_drake.systems.vive_model) and pose helpers.
 
 Pose vectors (7) are [x, y, z] [m] of the device frame in W, then its orientation as a unit
 quaternion [w, x, y, z]. Velocity vectors (6) are [angular (3) rad/s, linear (3) m/s] of the
 device frame in W, expressed in W (Drake's SpatialVelocity order).
-
-Randomness is counter-based: sample k of device `device_id` in a run seeded `seed` draws from
-numpy's Philox keyed by (seed, device_id) with the counter's high words set to (k, stream), so a
-sample's noise depends only on (seed, device_id, k): never on call order, and no generator
-state lives anywhere. The per-run bias uses stream 1, the samples stream 0.
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis, Quaternion
@@ -21,56 +14,11 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
 
+from sp7_drake.systems import vive_model
 from sp7_drake.systems.vive_params import DeviceParams, Mounts
 
-_SAMPLE_STREAM = 0
-_BIAS_STREAM = 1
 IDENTITY_POSE = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
-
-
-def generator(seed: int, device_id: int, index: int, stream: int = _SAMPLE_STREAM
-              ) -> np.random.Generator:
-    """The random generator of one sample (or of the bias), from its key and counter alone."""
-    key = np.array([seed, device_id], dtype=np.uint64)
-    counter = np.array([0, 0, index, stream], dtype=np.uint64)
-    return np.random.Generator(np.random.Philox(key=key, counter=counter))
-
-
-def delay_samples(params: DeviceParams) -> int:
-    """The latency as a whole number of device periods (rounded to the nearest)."""
-    return int(round(params.latency_s * params.rate_hz))
-
-
-def sigmas(params: DeviceParams, speed: float) -> tuple[float, float]:
-    """Per-axis white-noise sigma (position [m], orientation [rad]) at linear speed [m/s]."""
-    pos = (params.position_sigma_mm + params.position_gain_mm_per_m_s * speed) * 1e-3
-    ang = math.radians(params.orientation_sigma_deg + params.orientation_gain_deg_per_m_s * speed)
-    return pos, ang
-
-
-def loss_probability(params: DeviceParams, speed: float) -> float:
-    """Probability that one sample is lost at linear speed [m/s] (table, clamped at its ends)."""
-    return float(np.interp(speed, params.loss_speed_m_s, params.loss_probability))
-
-
-def bias(params: DeviceParams, seed: int, device_id: int) -> tuple[np.ndarray, np.ndarray]:
-    """The run's constant error: position (3) [m] and rotation vector (3) [rad]."""
-    g = generator(seed, device_id, 0, _BIAS_STREAM)
-    b = g.standard_normal(6)
-    return (b[:3] * params.position_bias_sigma_mm * 1e-3,
-            b[3:] * math.radians(params.orientation_bias_sigma_deg))
-
-
-def sample_noise(params: DeviceParams, seed: int, device_id: int, index: int, speed: float
-                 ) -> tuple[np.ndarray, np.ndarray, bool]:
-    """White noise of sample `index` at linear speed [m/s]: position (3) [m], rotation vector
-    (3) [rad] (in the device frame) and whether the sample is lost. Always draws 7 numbers in
-    the same order, so the result depends on (seed, device_id, index, speed) only."""
-    g = generator(seed, device_id, index)
-    n = g.standard_normal(6)
-    u = g.random()
-    sp, sr = sigmas(params, speed)
-    return n[:3] * sp, n[3:] * sr, bool(u < loss_probability(params, speed))
+_NO_LOSS = -(1 << 40)
 
 
 def rotation_of(quaternion_wxyz: np.ndarray) -> RotationMatrix:
@@ -114,17 +62,6 @@ def hmd_mount(mounts: Mounts) -> RigidTransform:
     return mount_transform(mounts.hmd_in_seat_xyz_m, mounts.hmd_in_seat_rpy_deg)
 
 
-def measure(params: DeviceParams, seed: int, device_id: int, index: int, true_pose: np.ndarray,
-            speed: float, run_bias: tuple[np.ndarray, np.ndarray] | None = None
-            ) -> tuple[np.ndarray, bool]:
-    """(measured pose (7), lost) of sample `index` of true_pose at linear speed [m/s]."""
-    b_p, b_r = run_bias if run_bias is not None else bias(params, seed, device_id)
-    n_p, n_r, lost = sample_noise(params, seed, device_id, index, speed)
-    x = pose_to_transform(true_pose)
-    r = x.rotation().multiply(exp_map(b_r + n_r))
-    return transform_to_pose(RigidTransform(r, x.translation() + b_p + n_p)), lost
-
-
 class ViveDevice(LeafSystem):
     """One Vive device, discrete at params.rate_hz (first sample at t = 0).
 
@@ -133,6 +70,10 @@ class ViveDevice(LeafSystem):
     ports, so they hold from just after each sample): `measured_pose` (7) and `tracking` (1):
     1 while the output is a fresh sample, 0 while it holds the last valid one (a loss, or
     before the first sample has passed the delay line; then the pose is IDENTITY_POSE).
+
+    Sample k is vive_model.measure_samples of the true pose taken at t_k, so a run equals
+    vive_model.measure_trajectory on the same samples, except that a lost sample holds the
+    last valid one here (the trajectory tools see the grossly wrong pose the device reports).
 
     Latency: the delay line in the discrete state keeps the last n = round(latency * rate)
     true samples (pose and speed), so the sample taken at t_k is output at t_k + n / rate.
@@ -144,14 +85,16 @@ class ViveDevice(LeafSystem):
     def __init__(self, params: DeviceParams, seed: int, device_id: int):
         super().__init__()
         self._params, self._seed, self._id = params, int(seed), int(device_id)
-        self._bias = bias(params, self._seed, self._id)
-        self._n = delay_samples(params)
+        self._field = vive_model.DistortionField(params)
+        self._n = vive_model.delay_samples(params)
+        self._loss_length = vive_model.loss_duration_samples(params)
         self._pose_in = self.DeclareVectorInputPort("true_pose", 7)
         self._velocity_in = self.DeclareVectorInputPort("true_velocity", 6)
         self._line = self.DeclareDiscreteState(np.zeros(8 * (self._n + 1)))
         self._count = self.DeclareDiscreteState(1)
         self._measured = self.DeclareDiscreteState(IDENTITY_POSE.copy())
         self._tracking = self.DeclareDiscreteState(1)
+        self._loss_start = self.DeclareDiscreteState(np.array([float(_NO_LOSS)]))
         self.DeclareStateOutputPort("measured_pose", self._measured)
         self.DeclareStateOutputPort("tracking", self._tracking)
         self.DeclarePeriodicDiscreteUpdateEvent(1.0 / params.rate_hz, 0.0, self._update)
@@ -172,12 +115,19 @@ class ViveDevice(LeafSystem):
         if out_index < 0:
             discrete_state.set_value(self._tracking, [0.0])
             return
-        pose, lost = measure(self._params, self._seed, self._id, out_index, line[0:7],
-                             float(line[7]), self._bias)
+        speed = float(line[7])
+        start = int(context.get_discrete_state(self._loss_start).get_value()[0])
+        if vive_model.loss_starts(self._params, self._seed, self._id, out_index, speed)[0]:
+            start = out_index
+            discrete_state.set_value(self._loss_start, [float(start)])
+        lost = out_index - start < self._loss_length
         if lost:
             discrete_state.set_value(self._tracking, [0.0])
         else:
-            discrete_state.set_value(self._measured, pose)
+            pose = vive_model.measure_samples(self._params, self._field, self._seed, self._id,
+                                              out_index, line[0:7], speed, np.array([False]),
+                                              np.array([start]))
+            discrete_state.set_value(self._measured, pose[0])
             discrete_state.set_value(self._tracking, [1.0])
 
 
