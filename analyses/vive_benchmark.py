@@ -24,15 +24,14 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import yaml  # noqa: E402
 
 from sp7_drake.outputs import staged_output  # noqa: E402
 from sp7_drake.tracking.benchmark import (  # noqa: E402
     BENCHMARK_SEED, COLUMNS, run_benchmark, target_checks)
+from sp7_drake.tracking.evaluate import thesis_facts  # noqa: E402
 from sp7_drake.tracking.limits import DEVICES, dynamic_limits  # noqa: E402
 from sp7_drake.tracking.plots import cdf_figure  # noqa: E402
 
-FACTS = pathlib.Path(__file__).resolve().parents[1] / "sp7_drake" / "data" / "vive_tracking.yaml"
 MM, DEG = 1e3, math.degrees(1.0)
 
 
@@ -77,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=pathlib.Path, required=True)
     parser.add_argument("--seed", type=int, default=BENCHMARK_SEED)
     args = parser.parse_args(argv)
-    facts = yaml.safe_load(FACTS.read_text())
+    facts = thesis_facts()
     start = time.perf_counter()
     run = run_benchmark(facts, seed=args.seed, progress=lambda m: print(
         f"[{time.perf_counter() - start:5.1f} s] {m}", flush=True))

@@ -8,18 +8,18 @@ import sys
 
 import numpy as np
 import pytest
-import yaml
 
 from sp7_drake.systems.vive_params import ViveParams
 from sp7_drake.tracking.benchmark import BENCHMARK_SEED, judge, target_checks
 from sp7_drake.tracking.calibration import predicted_loss_percent, sweep_speed_profiles
+from sp7_drake.tracking.evaluate import thesis_facts
 from sp7_drake.tracking.experiments import dynamic_test, static_accuracy, static_precision
 from sp7_drake.tracking.limits import dynamic_limits
 from sp7_drake.tracking.statistics import error_statistics
 from sp7_drake.tracking.trajectory_io import write_trajectory
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-FACTS = yaml.safe_load((REPO / "sp7_drake" / "data" / "vive_tracking.yaml").read_text())
+FACTS = thesis_facts()
 CLI = [sys.executable, "-m", "sp7_drake.cli"]
 
 

@@ -1,12 +1,13 @@
-"""The one exception raised for unreadable or invalid motion input files."""
+"""The exceptions raised for unreadable or invalid input files: one convention,
+``FILE:LINE: reason``, for every reader."""
 
 from __future__ import annotations
 
 import os
 
 
-class MotionInputError(ValueError):
-    """A motion input file cannot be used.
+class InputFileError(ValueError):
+    """An input file cannot be used (the base of every reader's error).
 
     Attributes:
         path: the file as given by the caller (``str``).
@@ -32,3 +33,7 @@ class MotionInputError(ValueError):
         if self.line is None:
             return f"{self.path}: {self.reason}"
         return f"{self.path}:{self.line}: {self.reason}"
+
+
+class MotionInputError(InputFileError):
+    """A motion input file cannot be used (see InputFileError)."""

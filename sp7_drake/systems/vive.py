@@ -8,7 +8,7 @@ device frame in W, expressed in W (Drake's SpatialVelocity order).
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.eigen_geometry import AngleAxis, Quaternion
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
@@ -24,14 +24,6 @@ _NO_LOSS = -(1 << 40)
 def rotation_of(quaternion_wxyz: np.ndarray) -> RotationMatrix:
     q = np.asarray(quaternion_wxyz, dtype=float)
     return RotationMatrix(Quaternion(q / np.linalg.norm(q)))
-
-
-def exp_map(rotation_vector: np.ndarray) -> RotationMatrix:
-    """The rotation of a rotation vector [rad] (axis * angle)."""
-    angle = float(np.linalg.norm(rotation_vector))
-    if angle < 1e-300:
-        return RotationMatrix()
-    return RotationMatrix(AngleAxis(angle, np.asarray(rotation_vector) / angle))
 
 
 def pose_to_transform(pose: np.ndarray) -> RigidTransform:

@@ -13,9 +13,12 @@ as the thesis's own HMD analysis did.
 
 from __future__ import annotations
 
+import functools
 import math
+import pathlib
 
 import numpy as np
+import yaml
 
 from sp7_drake.systems import vive_model
 from sp7_drake.systems.vive_params import DeviceParams
@@ -28,9 +31,19 @@ from sp7_drake.tracking.statistics import error_statistics
 from sp7_drake.tracking.trajectory_io import Trajectory
 
 PROCEDURES = ("static", "dynamic")
-# Section 4.4.2; the controller's 240.61 mm/s as printed (its table's first reliable row is
-# 247.61 mm/s); the HMD's is the fastest speed tested.
-UPPER_BOUND_MM_S = {"tracker": 134.6, "controller": 240.61, "hmd": 853.46}
+FACTS = pathlib.Path(__file__).resolve().parents[1] / "data" / "vive_tracking.yaml"
+
+
+@functools.cache
+def thesis_facts() -> dict:
+    """The chapter-4 figures shipped in sp7_drake/data/vive_tracking.yaml."""
+    return yaml.safe_load(FACTS.read_text())
+
+
+def upper_bound_mm_s(device: str) -> float:
+    """Section 4.4.2's reliable upper-bound speed as printed (the controller's 240.61 mm/s;
+    its table's first reliable row is 247.61; the HMD's is the fastest speed tested)."""
+    return float(thesis_facts()["reliable_upper_bound_mm_s"][device])
 
 
 def interpolate_poses(t: np.ndarray, poses: np.ndarray, at: np.ndarray) -> np.ndarray:
@@ -96,8 +109,8 @@ def evaluate(device: str, truth: np.ndarray, measured: np.ndarray, t: np.ndarray
         "orientation_mean_deg": deg * o.mean,
         "average_speed_mm_s": average_speed,
         "max_speed_mm_s": 1e3 * float(np.max(speed)),
-        "upper_bound_speed_mm_s": UPPER_BOUND_MM_S[device],
-        "above_upper_bound": bool(average_speed > UPPER_BOUND_MM_S[device]),
+        "upper_bound_speed_mm_s": upper_bound_mm_s(device),
+        "above_upper_bound": bool(average_speed > upper_bound_mm_s(device)),
         "statistics": {"position_mm": p.as_dict(1e3), "orientation_deg": o.as_dict(deg)},
         "limits": {"delta_avg_mm": 1e3 * limits.delta_avg_position_m,
                    "delta_avg_deg": deg * limits.delta_avg_orientation_rad,

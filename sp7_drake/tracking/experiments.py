@@ -27,7 +27,7 @@ import math
 import numpy as np
 from pydrake.math import RotationMatrix
 
-from sp7_drake.systems.vive_model import measure_trajectory
+from sp7_drake.systems.vive_model import delay_samples, measure_trajectory
 from sp7_drake.systems.vive_params import DeviceParams
 from sp7_drake.tracking.errors import bar_errors, deviations_from_mean, relative_pose_errors
 
@@ -85,7 +85,7 @@ def _measure_at_rest(params: DeviceParams, poses: np.ndarray, seed: int, device_
     (one run, so the noise never repeats); returns (reported (P*S, 7), pose id (P*S,))."""
     ids = np.repeat(np.arange(poses.shape[0]), SAMPLES_PER_POSE)
     truth = poses[ids]
-    delay = round(params.latency_s * params.rate_hz)
+    delay = delay_samples(params)
     # The device output lags by the latency; a dwell at rest outlasts it, so compare each
     # output with the pose it measured: pad the end so every pose has all its samples.
     padded = np.vstack([truth, np.repeat(truth[-1:], delay, axis=0)])
@@ -227,15 +227,12 @@ class DynamicResult:
     def average_speed_m_s(self) -> float:
         return float(self.speeds.mean())
 
-    @property
-    def max_speed_m_s(self) -> float:
-        return float(self.speeds.max())
-
 
 def dynamic_test(device: str, params: DeviceParams, speed_m_s: float, seed: int
                  ) -> DynamicResult:
     """The six trajectories (X and Y patterns x three bar orientations) at speed_m_s."""
     e_p, e_o, speeds = [], [], []
+    delay = delay_samples(params)
     identity = np.array([1.0, 0.0, 0.0, 0.0])
     for run, (axis, orientation) in enumerate(
             (a, o) for o in ("O1", "O2", "O3") for a in ("x", "y")):
@@ -247,13 +244,11 @@ def dynamic_test(device: str, params: DeviceParams, speed_m_s: float, seed: int
                                                run_seed, 0)
             right, valid_r = measure_trajectory(params, _poses(centre + half, identity), v,
                                                 run_seed, 1)
-            delay = round(params.latency_s * params.rate_hz)
             p, o = bar_errors(left[delay:], right[delay:], BAR_LENGTH_M)
             speed = v[:len(v) - delay]
         else:
             truth = _poses(centre, identity)
             reported, _ = measure_trajectory(params, truth, v, run_seed, 0)
-            delay = round(params.latency_s * params.rate_hz)
             # The device output at sample k is compared with the truth at the same time.
             p, o = relative_pose_errors(truth[delay:], reported[delay:], 9)
             speed = v[delay:]

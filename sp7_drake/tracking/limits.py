@@ -3,6 +3,7 @@
 
 import dataclasses
 
+from sp7_drake.systems.vive_params import DEVICES
 from sp7_drake.units import DEG, MM
 
 
@@ -24,7 +25,6 @@ class ErrorLimits:
     delta_max_orientation_rad: float
 
 
-DEVICES = ("tracker", "controller", "hmd")
 """The Vive devices of the study."""
 
 # Table 4.8: half the largest dimension of each device (99.65, 117, 195 mm).

@@ -15,7 +15,7 @@ import os
 
 import numpy as np
 
-from sp7_drake.motion.errors import MotionInputError
+from sp7_drake.motion.errors import InputFileError, MotionInputError
 from sp7_drake.motion.table import read_table
 
 TRAJECTORY_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
@@ -26,30 +26,10 @@ QUATERNION_NORM_TOLERANCE = 1e-3
 """Largest accepted | ||q|| - 1 | of a row's quaternion; accepted ones are normalised."""
 
 
-class TrajectoryInputError(ValueError):
-    """A trajectory file cannot be used.
-
-    Attributes:
-        path: the file as given by the caller (``str``).
-        line: 1-based physical line number (1 = the header line), or ``None`` when the problem
-            is not tied to one line (missing or empty file, too few rows).
-        reason: what is wrong, in words.
-
-    ``str(err)`` is ``"<path>:<line>: <reason>"``, or ``"<path>: <reason>"`` without a line.
-    """
-
-    def __init__(self, path: str | os.PathLike, line: int | None, reason: str):
-        path = os.fspath(path)
-        path = path.decode(errors="replace") if isinstance(path, bytes) else path
-        super().__init__(path, line, reason)
-        self.path = path
-        self.line = line
-        self.reason = reason
-
-    def __str__(self) -> str:
-        if self.line is None:
-            return f"{self.path}: {self.reason}"
-        return f"{self.path}:{self.line}: {self.reason}"
+class TrajectoryInputError(InputFileError):
+    """A trajectory file cannot be used: path, line (1 = the header line, or None when the
+    problem is not tied to one line) and reason, shown as ``"<path>:<line>: <reason>"``
+    (InputFileError's convention, shared by every reader)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
