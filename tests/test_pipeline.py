@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+from pydrake.systems.framework import Diagram
 
 from sp7_drake.config import ParameterError
 from sp7_drake.mca.params import ClassicalMcaParams, WorkspaceBox
@@ -25,7 +26,13 @@ ENV = {**os.environ, "MPLBACKEND": "Agg"}
 
 
 def _system_names(diagram) -> set[str]:
-    return {s.get_name() for s in diagram.GetSystems()}
+    """Names of every system in diagram, nested Diagrams included."""
+    names = set()
+    for system in diagram.GetSystems():
+        names.add(system.get_name())
+        if isinstance(system, Diagram):
+            names |= _system_names(system)
+    return names
 
 
 def test_mca_only_pipeline_builds_the_mca_without_the_plant():

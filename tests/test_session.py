@@ -9,9 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import examples
-from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, JointTargets,
-                                     decode_frame, encode_frame)
-from sp7_drake.live.session import (ZERO_POSE, ControllerSession, Home, Reply, SessionLimits,
+from sp7_drake.live.protocol import (ZERO_POSE, Command, CommandReply, EeTargets,
+                                     JointTargets, decode_frame, encode_frame)
+from sp7_drake.live.session import (ControllerSession, Home, Reply, SessionLimits,
                                     Target)
 
 LIMITS = SessionLimits(lower=(-0.05, -0.05, 0.396, -math.radians(5), -math.radians(5), -math.pi),

@@ -93,7 +93,8 @@ def progress_bar(stream):
 MIN_SAMPLES = 4
 """Fewest MCA samples a run may simulate (the rates in its summary need three)."""
 MAX_DIAGRAM_DEPTH = 100
-"""Deepest nesting `sp7 diagram --depth` expands (the twin nests three levels)."""
+"""Deepest nesting `sp7 diagram --depth` expands (the simulation nests four levels: the
+run, the twin, the MCA, its channels)."""
 
 
 def check_file_destination(path: pathlib.Path, option: str) -> None:
@@ -286,7 +287,8 @@ def _add_diagram_parser(subparsers) -> argparse.ArgumentParser:
                    help="pipeline description: the full twin (default: the values of "
                         "diagrams/sp7_full.yaml) or the MCA alone (diagrams/sp7_mca_only.yaml)")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.svg|FILE.dot")
-    p.add_argument("--depth", type=int, default=1, help="nesting levels to expand (default 1)")
+    p.add_argument("--depth", type=int, default=2,
+                   help="nesting levels to expand (default 2: the run and the twin's stages)")
     return p
 
 

@@ -33,6 +33,9 @@ FRAME_SIZE = 190
 PAYLOAD_SIZE = FRAME_SIZE - 10
 GCC_FRAME_SIZE = 196
 Q16 = 1 << 16
+ZERO_POSE = (0.0, 0.0, 0.401, 0.0, 0.0, 0.0)
+"""The controller's zero pose [m, rad] (the lab's filtering.h SP7_ZERO_POSE; the real
+controller echoes it at rest): where a session starts and where the platform goes home."""
 _HEADER = struct.Struct("<IIH")
 _EE = struct.Struct("<6i6i")
 _JOINTS = struct.Struct("<7i7i")

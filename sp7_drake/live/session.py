@@ -19,10 +19,9 @@ import dataclasses
 import numpy as np
 
 from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameError,
-                                     JointTargets, ReplyCode, decode_frame, encode_frame)
+                                     JointTargets, ReplyCode, ZERO_POSE, decode_frame,
+                                     encode_frame)
 
-ZERO_POSE = (0.0, 0.0, 0.401, 0.0, 0.0, 0.0)
-"""The lab's zero pose [m, rad] (its filtering.h SP7_ZERO_POSE)."""
 WATCHDOG_S = 2.0
 """Silence after which the session ends [s]: the lab's C# client declares the controller
 lost after 2 s without a datagram, and both clients send ALIVE at least every 0.5 s."""

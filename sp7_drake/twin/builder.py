@@ -1,10 +1,28 @@
-"""MakeSp7Twin: the whole chain as one Drake Diagram (builds, never simulates or serves).
+"""MakeSp7Twin: the SP7 as one Drake Diagram with exported, named ports (builds, never
+simulates, serves, logs or draws: sources, loggers and viewers are added around it).
 
-vehicle motion -> classical MCA -> IK -> joint drives (PID, PWM, motor, gearbox) -> the
-closed-loop 6RSS-R plant -> Vive platform tracker and HMD -> motion compensation (by the
-tracker and by forward kinematics of the measured joints), with loggers on every stage.
-Optional Meshcat visualisation of the plant (with the massless rods drawn by RodVisuals) and
-the MCA's reference as a ghost beside it (the caller owns the Meshcat instance).
+Two forms share everything but the front end:
+
+- the cueing twin (mca_params given): `vehicle_motion` (6: specific force [m/s^2] and
+  angular velocity [rad/s] of the vehicle in V) -> classical MCA -> IK -> ...;
+- the controller twin (mca_params None): `platform_target` (12: task pose x, y, z [m], roll,
+  pitch, yaw [rad] and its rates, the EE_TARGETS content) -> IK -> ...
+
+... -> joint drives (PID, PWM, motor, gearbox) -> the closed-loop 6RSS-R plant -> Vive
+platform tracker and HMD -> motion compensation (by the tracker and by forward kinematics of
+the measured joints).
+
+Output ports (sizes; units as in the systems that make them):
+  platform_reference (12)  the pose + twist the IK is asked for (MCA output or the target)
+  tilt (2)                 the MCA's tilt-coordination roll, pitch [rad] (cueing twin only)
+  joint_references (14)    the IK's crank and seat angles [rad] and rates [rad/s]
+  ik_status (1)            failing-leg bit mask of the last reference (0 = reachable)
+  joint_positions (7), joint_velocities (7)   measured by the drives' encoders [rad, rad/s]
+  actuation (7)            joint torques [N m];  drive_state (7) the drives' state codes
+  plant_state              the plant's state (q, v)
+  platform_pose (7)        true platform pose in W: x, y, z [m], quaternion w, x, y, z
+  tracker_pose, hmd_pose (7), tracker_tracking, hmd_tracking (1), view_error (4)  sensors
+  body_poses, query_object for viewers (RodVisuals, MeshcatVisualizer)
 """
 
 from __future__ import annotations
@@ -15,37 +33,35 @@ import numpy as np
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import (
-    LogVectorOutput, MatrixGain, VectorLogSink)
+from pydrake.systems.primitives import Demultiplexer, MatrixGain
 
+from sp7_drake.drives.joint_drives import JointDrives, joint_state_selector
+from sp7_drake.drives.params import ActuatorParams
+from sp7_drake.live.protocol import ZERO_POSE
 from sp7_drake.mca.builder import MakeClassicalMca
 from sp7_drake.mca.params import ClassicalMcaParams, neutral_pose
-from sp7_drake.mca.pipeline import motion_source
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
+from sp7_drake.mechanism.ik_system import InverseKinematics
 from sp7_drake.mechanism.plant import AddSp7Plant, PlantOptions
-from sp7_drake.drives.params import ActuatorParams
-from sp7_drake.drives.joint_drives import JointDrives, joint_state_selector
 from sp7_drake.twin.compensation import MotionCompensation
 from sp7_drake.twin.ghost import ReferenceGhost
-from sp7_drake.mechanism.ik_system import InverseKinematics
 from sp7_drake.twin.rod_visuals import RodVisuals
 from sp7_drake.vive.device import FramePoseSource, ViveDevice, hmd_mount, tracker_mount
 from sp7_drake.vive.params import ViveParams
 
-
 @dataclasses.dataclass
-class TwinParts:
-    """Everything a simulation needs from the built twin."""
+class Sp7Twin:
+    """The built Diagram and what callers need to set up and read it."""
 
     diagram: Diagram
     plant: object
-    loggers: dict[str, VectorLogSink]
-    mca_params: ClassicalMcaParams
     geometry: Sp7Geometry
-    visualizer: MeshcatVisualizer | None = None
+    mca_params: ClassicalMcaParams | None
+    initial_pose: np.ndarray          # (6) task pose the plant starts at [m, rad]
+    command_period_s: float           # the IK's sample period [s]
 
 
-def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_state):
+def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_angles_port):
     """Vive devices on the platform and the head, and both motion compensations."""
     def frame(name, body, X_BF):
         source = builder.AddNamedSystem(name, FramePoseSource(plant, body, X_BF))
@@ -65,8 +81,6 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
         builder.Connect(truth.GetOutputPort("pose"), device.GetInputPort("true_pose"))
         builder.Connect(truth.GetOutputPort("velocity"), device.GetInputPort("true_velocity"))
         devices[name] = device
-    angles = builder.AddNamedSystem("joint_angles", MatrixGain(np.eye(7, 14)))
-    builder.Connect(joint_state.get_output_port(), angles.get_input_port())
     compensation = builder.AddNamedSystem("motion_compensation", MotionCompensation(
         leg_vectors(geometry), X_PT, 1.0 / sensors.hmd.rate_hz,
         home_height_m=geometry.home_height_m))
@@ -74,67 +88,80 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
                     compensation.GetInputPort("tracker_pose"))
     builder.Connect(devices["hmd"].GetOutputPort("measured_pose"),
                     compensation.GetInputPort("hmd_pose"))
-    builder.Connect(angles.get_output_port(), compensation.GetInputPort("joint_angles"))
+    builder.Connect(joint_angles_port, compensation.GetInputPort("joint_angles"))
     builder.Connect(platform.GetOutputPort("pose"), compensation.GetInputPort("true_reference_pose"))
     builder.Connect(hmd_truth.GetOutputPort("pose"), compensation.GetInputPort("true_hmd_pose"))
-    return devices, compensation
+    return platform, devices, compensation
 
 
-def MakeSp7Twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
-                geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
-                log_period_s: float, meshcat: Meshcat | None = None,
-                sensors: ViveParams | None = None, seed: int = 0) -> TwinParts:
-    """The digital twin for one vehicle motion (K, 6) sampled at the MCA rate."""
+def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
+                actuators: ActuatorParams, plant_options: PlantOptions,
+                sensors: ViveParams | None = None, seed: int = 0,
+                command_rate_hz: float = 250.0) -> Sp7Twin:
+    """The twin: with mca_params, fed `vehicle_motion` at the MCA rate; without, the
+    controller twin fed `platform_target`, sampled by its IK at command_rate_hz [Hz]."""
     builder = DiagramBuilder()
-    dt = 1.0 / mca_params.sample_rate_hz
-    source = builder.AddNamedSystem("vehicle_motion", motion_source(vehicle_motion, dt))
-    mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params))
-    neutral = np.array(neutral_pose(mca_params))
-    ik = builder.AddNamedSystem("ik", InverseKinematics(leg_vectors(geometry), dt, neutral))
+    if mca_params is not None:
+        dt = 1.0 / mca_params.sample_rate_hz
+        initial = np.array(neutral_pose(mca_params))
+        mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params))
+        builder.ExportInput(mca.GetInputPort("vehicle_motion"), "vehicle_motion")
+        reference = mca.GetOutputPort("platform_reference")
+        builder.ExportOutput(mca.GetOutputPort("tilt"), "tilt")
+    else:
+        dt = 1.0 / command_rate_hz
+        initial = np.array(ZERO_POSE)
+        target = builder.AddNamedSystem("platform_target", MatrixGain(np.eye(12)))
+        builder.ExportInput(target.get_input_port(), "platform_target")
+        reference = target.get_output_port()
+    ik = builder.AddNamedSystem("ik", InverseKinematics(leg_vectors(geometry), dt, initial))
     plant, scene_graph, _ = AddSp7Plant(builder, geometry, plant_options)
     drives = builder.AddNamedSystem("joint_drives", JointDrives(actuators, dt))
     joint_state = builder.AddNamedSystem("joint_state", MatrixGain(joint_state_selector(plant)))
+    split = builder.AddNamedSystem("joint_state_split", Demultiplexer([7, 7]))
 
-    builder.Connect(source.get_output_port(), mca.GetInputPort("vehicle_motion"))
-    builder.Connect(mca.GetOutputPort("platform_reference"), ik.GetInputPort("platform_reference"))
+    builder.Connect(reference, ik.GetInputPort("platform_reference"))
     builder.Connect(ik.GetOutputPort("joint_command"), drives.GetInputPort("joint_command"))
     builder.Connect(plant.get_state_output_port(), joint_state.get_input_port())
     builder.Connect(joint_state.get_output_port(), drives.GetInputPort("joint_state"))
+    builder.Connect(joint_state.get_output_port(), split.get_input_port())
     builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
-    visualizer = None
-    if meshcat is not None:
-        visualizer = MeshcatVisualizer.AddToBuilder(
-            builder, scene_graph, meshcat, MeshcatVisualizerParams(publish_period=1.0 / 30.0))
-        ghost = builder.AddNamedSystem("reference_ghost", ReferenceGhost(meshcat, geometry))
-        builder.Connect(mca.GetOutputPort("platform_reference"),
-                        ghost.GetInputPort("platform_reference"))
-        if plant_options.loop_model == "massless_rods":
-            rods = builder.AddNamedSystem("rod_visuals", RodVisuals(
-                meshcat, plant, leg_vectors(geometry), geometry.mass.rod_radius_m))
-            builder.Connect(plant.get_body_poses_output_port(), rods.GetInputPort("body_poses"))
-    devices, compensation = _add_sensors(builder, plant, geometry, sensors or ViveParams(),
-                                         seed, joint_state)
+    platform, devices, compensation = _add_sensors(
+        builder, plant, geometry, sensors or ViveParams(), seed, split.get_output_port(0))
 
-    def log(port, name):
-        sink = LogVectorOutput(port, builder, log_period_s)
-        sink.set_name(f"log_{name}")
-        return sink
-
-    loggers = {
-        "vehicle_motion": log(source.get_output_port(), "vehicle_motion"),
-        "platform_reference": log(mca.GetOutputPort("platform_reference"), "platform_reference"),
-        "tilt": log(mca.GetOutputPort("tilt"), "tilt"),
-        "joint_command": log(ik.GetOutputPort("joint_command"), "joint_command"),
-        "reachability": log(ik.GetOutputPort("reachability"), "reachability"),
-        "joint_state": log(joint_state.get_output_port(), "joint_state"),
-        "actuation": log(drives.GetOutputPort("actuation"), "actuation"),
-        "plant_state": log(plant.get_state_output_port(), "plant_state"),
-        "tracker_pose": log(devices["tracker"].GetOutputPort("measured_pose"), "tracker_pose"),
-        "tracker_tracking": log(devices["tracker"].GetOutputPort("tracking"), "tracker_tracking"),
-        "hmd_pose": log(devices["hmd"].GetOutputPort("measured_pose"), "hmd_pose"),
-        "hmd_tracking": log(devices["hmd"].GetOutputPort("tracking"), "hmd_tracking"),
-        "view_error": log(compensation.GetOutputPort("view_error"), "view_error"),
-    }
+    builder.ExportOutput(reference, "platform_reference")
+    builder.ExportOutput(ik.GetOutputPort("joint_command"), "joint_references")
+    builder.ExportOutput(ik.GetOutputPort("reachability"), "ik_status")
+    builder.ExportOutput(split.get_output_port(0), "joint_positions")
+    builder.ExportOutput(split.get_output_port(1), "joint_velocities")
+    builder.ExportOutput(joint_state.get_output_port(), "joint_state")
+    builder.ExportOutput(drives.GetOutputPort("actuation"), "actuation")
+    builder.ExportOutput(drives.GetOutputPort("drive_state"), "drive_state")
+    builder.ExportOutput(plant.get_state_output_port(), "plant_state")
+    builder.ExportOutput(platform.GetOutputPort("pose"), "platform_pose")
+    for name, device in devices.items():
+        builder.ExportOutput(device.GetOutputPort("measured_pose"), f"{name}_pose")
+        builder.ExportOutput(device.GetOutputPort("tracking"), f"{name}_tracking")
+    builder.ExportOutput(compensation.GetOutputPort("view_error"), "view_error")
+    builder.ExportOutput(plant.get_body_poses_output_port(), "body_poses")
+    builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
     diagram = builder.Build()
     diagram.set_name("sp7_twin")
-    return TwinParts(diagram, plant, loggers, mca_params, geometry, visualizer)
+    return Sp7Twin(diagram, plant, geometry, mca_params, initial, dt)
+
+
+def AddTwinViewers(builder: DiagramBuilder, twin_system, twin: Sp7Twin, meshcat: Meshcat,
+                   loop_model: str) -> MeshcatVisualizer:
+    """Meshcat drawing around a twin added to builder: the plant, its massless rods (drawn
+    by RodVisuals), and the platform reference as a ghost beside it."""
+    visualizer = MeshcatVisualizer.AddToBuilder(
+        builder, twin_system.GetOutputPort("query_object"), meshcat,
+        MeshcatVisualizerParams(publish_period=1.0 / 30.0))
+    ghost = builder.AddNamedSystem("reference_ghost", ReferenceGhost(meshcat, twin.geometry))
+    builder.Connect(twin_system.GetOutputPort("platform_reference"),
+                    ghost.GetInputPort("platform_reference"))
+    if loop_model == "massless_rods":
+        rods = builder.AddNamedSystem("rod_visuals", RodVisuals(
+            meshcat, twin.plant, leg_vectors(twin.geometry), twin.geometry.mass.rod_radius_m))
+        builder.Connect(twin_system.GetOutputPort("body_poses"), rods.GetInputPort("body_poses"))
+    return visualizer

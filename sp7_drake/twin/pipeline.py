@@ -88,8 +88,8 @@ def MakePipelineDiagram(parts: PipelineParts, vehicle_motion: np.ndarray,
     the MCA alone, or the whole twin (with Meshcat drawing if a meshcat is given)."""
     if parts.config.pipeline == "mca":
         return MakeMcaPipeline(parts.mca, vehicle_motion).diagram
-    from sp7_drake.twin.builder import MakeSp7Twin
+    from sp7_drake.twin.simulate import MakeTwinHarness
 
-    return MakeSp7Twin(vehicle_motion, parts.commanded_mca, parts.geometry, parts.actuators,
-                       parts.plant_options, 1.0 / parts.config.log_rate_hz, meshcat,
-                       parts.sensors, parts.config.seed).diagram
+    return MakeTwinHarness(vehicle_motion, parts.commanded_mca, parts.geometry, parts.actuators,
+                           parts.plant_options, 1.0 / parts.config.log_rate_hz, meshcat,
+                           parts.sensors, parts.config.seed).diagram

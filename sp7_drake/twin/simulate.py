@@ -8,14 +8,17 @@ from collections.abc import Callable
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
 
-from sp7_drake.mca.params import ClassicalMcaParams, neutral_pose
+from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.mca.pipeline import motion_source
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.kinematics import inverse_kinematics
 from sp7_drake.mechanism.plant import PlantOptions, holding_torques, set_joint_pose
 from sp7_drake.drives.params import ActuatorParams
 from sp7_drake.drives.joint_drives import drive_arrays, set_reflected_inertia
-from sp7_drake.twin.builder import MakeSp7Twin
+from sp7_drake.twin.builder import AddTwinViewers, MakeSp7Twin, Sp7Twin
 from sp7_drake.twin.poses import task_poses_from_states
 
 
@@ -46,20 +49,70 @@ class TwinRun:
         return self.simulated_s / self.wall_time_s
 
 
-def initial_state(parts, actuators: ActuatorParams, context) -> None:
-    """The plant at rest at the MCA's neutral pose, the drives already holding it."""
-    plant = parts.plant
-    neutral = np.array(neutral_pose(parts.mca_params))
-    joints, _ = inverse_kinematics(leg_vectors(parts.geometry), neutral)
-    plant_context = plant.GetMyMutableContextFromRoot(context)
-    set_joint_pose(plant, plant_context, neutral, joints[0])
+def initial_state(twin: Sp7Twin, actuators: ActuatorParams, root_context) -> None:
+    """The plant at rest at the twin's initial pose, the drives already holding it (the
+    twin may sit inside a larger Diagram: root_context is that Diagram's)."""
+    plant = twin.plant
+    joints, _ = inverse_kinematics(leg_vectors(twin.geometry), twin.initial_pose)
+    plant_context = plant.GetMyMutableContextFromRoot(root_context)
+    set_joint_pose(plant, plant_context, twin.initial_pose, joints[0])
     set_reflected_inertia(plant, plant_context, actuators)
     hold, _ = holding_torques(plant, plant_context)
-    drives = parts.diagram.GetSubsystemByName("joint_drives")
-    drives_context = drives.GetMyMutableContextFromRoot(context)
+    drives = twin.diagram.GetSubsystemByName("joint_drives")
+    drives_context = drives.GetMyMutableContextFromRoot(root_context)
     ki = drive_arrays(actuators).ki
     drives.set_integral(drives_context, np.divide(hold, ki, out=np.zeros(7), where=ki > 0))
     drives.set_torque(drives_context, hold)
+
+
+LOGGED_PORTS = {
+    "platform_reference": "platform_reference", "tilt": "tilt",
+    "joint_command": "joint_references", "reachability": "ik_status",
+    "joint_state": "joint_state", "actuation": "actuation", "plant_state": "plant_state",
+    "tracker_pose": "tracker_pose", "tracker_tracking": "tracker_tracking",
+    "hmd_pose": "hmd_pose", "hmd_tracking": "hmd_tracking", "view_error": "view_error",
+}
+"""TwinRun field -> the twin's output port it logs."""
+
+
+@dataclasses.dataclass
+class TwinHarness:
+    """A cueing twin fed by a vehicle-motion source, with loggers (and viewers) around it."""
+
+    diagram: Diagram
+    twin: Sp7Twin
+    loggers: dict
+    visualizer: object | None
+
+
+def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
+                    geometry: Sp7Geometry, actuators: ActuatorParams,
+                    plant_options: PlantOptions, log_period_s: float, meshcat=None,
+                    sensors=None, seed: int = 0) -> TwinHarness:
+    """Source of vehicle_motion (K, 6) at the MCA rate -> the twin -> a logger on each of
+    LOGGED_PORTS (and the vehicle motion); with meshcat (the caller's), the viewers."""
+    twin = MakeSp7Twin(mca_params, geometry, actuators, plant_options, sensors, seed)
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem(
+        "vehicle_motion", motion_source(vehicle_motion, 1.0 / mca_params.sample_rate_hz))
+    twin_system = builder.AddNamedSystem("sp7_twin", twin.diagram)
+    builder.Connect(source.get_output_port(), twin_system.GetInputPort("vehicle_motion"))
+
+    def log(port, name):
+        sink = LogVectorOutput(port, builder, log_period_s)
+        sink.set_name(f"log_{name}")
+        return sink
+
+    loggers = {name: log(twin_system.GetOutputPort(port), name)
+               for name, port in LOGGED_PORTS.items()}
+    loggers["vehicle_motion"] = log(source.get_output_port(), "vehicle_motion")
+    visualizer = None
+    if meshcat is not None:
+        visualizer = AddTwinViewers(builder, twin_system, twin, meshcat,
+                                    plant_options.loop_model)
+    diagram = builder.Build()
+    diagram.set_name("sp7_simulation")
+    return TwinHarness(diagram, twin, loggers, visualizer)
 
 
 def _stops(duration: float, dt: float | None) -> np.ndarray:
@@ -80,14 +133,15 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
     the whole input). progress(t, duration), if given, is called about once per simulated
     second. realtime_rate > 0 paces the simulation (1.0 = wall-clock time, for watching it
-    live in Meshcat); 0 runs as fast as possible. on_sample(diagram, context), if given, is
-    called half an MCA sample before every MCA update (live tuning changes the MCA there)."""
+    live in Meshcat); 0 runs as fast as possible. on_sample(twin_diagram, root_context), if
+    given, is called half an MCA sample before every MCA update (live tuning changes the MCA
+    there)."""
     start = time.perf_counter()
     log_period = 1.0 / log_rate_hz
-    parts = MakeSp7Twin(vehicle_motion, mca_params, geometry, actuators, plant_options,
-                        log_period, meshcat, sensors, seed)
+    parts = MakeTwinHarness(vehicle_motion, mca_params, geometry, actuators, plant_options,
+                            log_period, meshcat, sensors, seed)
     context = parts.diagram.CreateDefaultContext()
-    initial_state(parts, actuators, context)
+    initial_state(parts.twin, actuators, context)
     simulator = Simulator(parts.diagram, context)
     simulator.set_target_realtime_rate(realtime_rate)
     if parts.visualizer is not None:
@@ -101,7 +155,7 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     for t in _stops(duration, dt if on_sample is not None else None):
         simulator.AdvanceTo(float(t))
         if on_sample is not None:
-            on_sample(parts.diagram, context)
+            on_sample(parts.twin.diagram, context)
         if progress is not None and (t >= next_second or t >= duration):
             progress(float(t), duration)
             next_second += 1.0
@@ -120,7 +174,7 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         t=t, vehicle_motion=logs["vehicle_motion"], platform_reference=logs["platform_reference"],
         tilt=logs["tilt"], joint_command=logs["joint_command"],
         reachability=logs["reachability"][:, 0], joint_state=logs["joint_state"],
-        actuation=logs["actuation"], platform_pose=task_poses_from_states(parts.plant, states),
+        actuation=logs["actuation"], platform_pose=task_poses_from_states(parts.twin.plant, states),
         tracker_pose=logs["tracker_pose"], tracker_tracking=logs["tracker_tracking"][:, 0],
         hmd_pose=logs["hmd_pose"], hmd_tracking=logs["hmd_tracking"][:, 0],
         view_error=logs["view_error"],
