@@ -42,6 +42,7 @@ keeps the last command (14) and the time since it arrived (1) in a state of its 
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -101,48 +102,97 @@ def drive_arrays(params: ActuatorParams) -> DriveArrays:
         speed_limit=column("speed_limit_rad_s"), dt=1.0 / params.crank.controller_rate_hz)
 
 
-def interpolated_target(command: np.ndarray, last_command: np.ndarray, elapsed_s: float,
-                        dt: float, period_s: float) -> tuple[np.ndarray, float]:
-    """(target angles (7) [rad], time since the command arrived [s]) for one drive period.
+@njit(cache=True)
+def _elapsed(command, last_command, elapsed_s, dt, period_s):
+    """The time since the command arrived [s] for one drive period (module docstring):
+    0 when command (14) differs from last_command (14, the previous period's), else
+    elapsed_s + dt up to period_s (the command period; 0: the command is held)."""
+    for j in range(command.shape[0]):
+        if command[j] != last_command[j]:
+            return 0.0
+    return min(elapsed_s + dt, period_s)
 
-    command, last_command (14): [angles, rates] now and at the previous period; a command
-    that differs from the last one has just arrived. period_s: the command period, the
-    longest extrapolation (0: no interpolation, the command is held).
-    """
-    elapsed = 0.0 if np.any(command != last_command) else min(elapsed_s + dt, period_s)
-    return command[:JOINTS] + command[JOINTS:] * elapsed, elapsed
+
+@njit(cache=True)
+def _clip(x, lo, hi):
+    """np.clip for scalars (NaN passes through)."""
+    return lo if x < lo else (hi if x > hi else x)
+
+
+@njit(cache=True)
+def _sign(x):
+    """np.sign for scalars (NaN for NaN)."""
+    if x > 0.0:
+        return 1.0
+    if x < 0.0:
+        return -1.0
+    return 0.0 if x == 0.0 else math.nan
+
+
+@njit(cache=True)
+def _drive_joint(a: DriveArrays, j: int, integral: float, q_target: float, v_target: float,
+                 q: float, v: float):
+    """The module docstring's period for joint j: (torque, integral, voltage, current, flags)."""
+    v_ref = a.feedforward[j] * _clip(v_target, -a.speed_limit[j], a.speed_limit[j])
+    error = q_target - q
+    demand = a.kp[j] * error + a.ki[j] * integral + a.kd[j] * (v_ref - v)
+    torque_per_amp = a.efficiency[j] * a.gear[j] * a.kt[j]
+    current_max = a.torque_limit[j] / torque_per_amp
+    current_demand = _clip(demand / torque_per_amp, -current_max, current_max)
+    emf = a.ke[j] * a.gear[j] * v
+    voltage = _clip(a.resistance[j] * current_demand + emf, -a.voltage_max[j], a.voltage_max[j])
+    current = _clip((voltage - emf) / a.resistance[j], -current_max, current_max)
+    torque = _clip(torque_per_amp * current - a.friction[j] * v, -a.torque_limit[j],
+                   a.torque_limit[j])
+
+    voltage_saturated = abs(a.resistance[j] * current_demand + emf) >= a.voltage_max[j]
+    current_saturated = abs(demand) >= a.torque_limit[j]
+    speed_saturated = abs(v) >= a.speed_limit[j]
+    pushing = _sign(error) == _sign(demand)
+    if not ((voltage_saturated or current_saturated) and pushing):
+        integral = integral + error * a.dt
+    bound = a.torque_limit[j] / a.ki[j] if a.ki[j] > 0.0 else 0.0
+    flags = (SATURATED_VOLTAGE * voltage_saturated + SATURATED_CURRENT * current_saturated
+             + SATURATED_SPEED * speed_saturated)
+    return torque, _clip(integral, -bound, bound), voltage, current, float(flags)
 
 
 @njit(cache=True)
 def drive_step(a: DriveArrays, integral: np.ndarray, q_target: np.ndarray,
                v_target: np.ndarray, q: np.ndarray, v: np.ndarray):
-    """One controller period for all joints (arrays (7,) or (K, 7)).
+    """One controller period for all joints (arrays (7,)).
 
-    Returns (torque [N m], new integral [rad s], voltage [V], current [A], flags).
+    Returns (torque [N m], new integral [rad s], voltage [V], current [A], flags), each (7,).
     """
-    v_ref = a.feedforward * np.clip(v_target, -a.speed_limit, a.speed_limit)
-    error = q_target - q
-    demand = a.kp * error + a.ki * integral + a.kd * (v_ref - v)
-    torque_per_amp = a.efficiency * a.gear * a.kt
-    current_max = a.torque_limit / torque_per_amp
-    current_demand = np.clip(demand / torque_per_amp, -current_max, current_max)
-    emf = a.ke * a.gear * v
-    voltage = np.clip(a.resistance * current_demand + emf, -a.voltage_max, a.voltage_max)
-    current = np.clip((voltage - emf) / a.resistance, -current_max, current_max)
-    torque = np.clip(torque_per_amp * current - a.friction * v, -a.torque_limit, a.torque_limit)
+    out = np.empty((5, JOINTS))
+    for j in range(JOINTS):
+        (out[0, j], out[1, j], out[2, j], out[3, j],
+         out[4, j]) = _drive_joint(a, j, integral[j], q_target[j], v_target[j], q[j], v[j])
+    return out[0], out[1], out[2], out[3], out[4]
 
-    voltage_saturated = np.abs(a.resistance * current_demand + emf) >= a.voltage_max
-    current_saturated = np.abs(demand) >= a.torque_limit
-    speed_saturated = np.abs(v) >= a.speed_limit
-    saturated = voltage_saturated | current_saturated
-    pushing = np.sign(error) == np.sign(demand)
-    integrate = ~(saturated & pushing)
-    new_integral = integral + np.where(integrate, error * a.dt, 0.0)
-    bound = np.where(a.ki > 0.0, a.torque_limit / np.where(a.ki > 0.0, a.ki, 1.0), 0.0)
-    new_integral = np.clip(new_integral, -bound, bound)
-    flags = (SATURATED_VOLTAGE * voltage_saturated + SATURATED_CURRENT * current_saturated
-             + SATURATED_SPEED * speed_saturated).astype(np.float64)
-    return torque, new_integral, voltage, current, flags
+
+def _packed(a: DriveArrays) -> np.ndarray:
+    """The (13, 7) parameter rows of a (its fields but dt), for drive_period."""
+    return np.ascontiguousarray(np.vstack(a[:-1]))
+
+
+@njit(cache=True)
+def drive_period(packed: np.ndarray, dt: float, command_period_s: float, command: np.ndarray,
+                 joint_state: np.ndarray, torque: np.ndarray, drive: np.ndarray,
+                 setpoint: np.ndarray) -> None:
+    """One JointDrives update in place: torque (7), drive (28) and setpoint (15) hold the
+    state before the update (see JointDrives) and receive the state after it."""
+    a = DriveArrays(packed[0], packed[1], packed[2], packed[3], packed[4], packed[5],
+                    packed[6], packed[7], packed[8], packed[9], packed[10], packed[11],
+                    packed[12], dt)
+    elapsed = _elapsed(command, setpoint, setpoint[2 * JOINTS], dt, command_period_s)
+    for j in range(JOINTS):
+        (torque[j], drive[3 * JOINTS + j], drive[j], drive[JOINTS + j],
+         drive[2 * JOINTS + j]) = _drive_joint(
+            a, j, drive[3 * JOINTS + j], command[j] + command[JOINTS + j] * elapsed,
+            command[JOINTS + j], joint_state[j], joint_state[JOINTS + j])
+    setpoint[:2 * JOINTS] = command
+    setpoint[2 * JOINTS] = elapsed
 
 
 class JointDrives(LeafSystem):
@@ -153,7 +203,8 @@ class JointDrives(LeafSystem):
     crank_0..5, seat_yaw (joint_state_selector(plant) extracts them from the plant's state).
     Outputs: actuation (7) [N m], the torque held since the last update; drive_state (28),
     see the module docstring. State: the torque (7), [u, i, flags, I] (28) and the
-    interpolation's [last command (14), time since it arrived (1)].
+    interpolation's [last command (14), time since it arrived (1)]; an update is one compiled
+    call (drive_period) that writes them in place.
     command_period_s: the period of joint_command, the longest the drives extrapolate a
     command along its rate (0: the command is held as it is).
     """
@@ -163,6 +214,7 @@ class JointDrives(LeafSystem):
         if not command_period_s >= 0.0:
             raise ValueError(f"command_period_s must be >= 0, got {command_period_s!r}")
         self._arrays = drive_arrays(params)
+        self._packed = _packed(self._arrays)
         self._command_period = float(command_period_s)
         self._command = self.DeclareVectorInputPort("joint_command", 2 * JOINTS)
         self._state = self.DeclareVectorInputPort("joint_state", 2 * JOINTS)
@@ -172,6 +224,10 @@ class JointDrives(LeafSystem):
         self.DeclareStateOutputPort("actuation", self._torque)
         self.DeclareStateOutputPort("drive_state", self._drive)
         self.DeclarePeriodicDiscreteUpdateEvent(self._arrays.dt, 0.0, self._update)
+        # Load the compiled kernel now, not in the first simulated step.
+        drive_period(self._packed, self._arrays.dt, self._command_period, np.zeros(2 * JOINTS),
+                     np.zeros(2 * JOINTS), np.zeros(JOINTS), np.zeros(DRIVE_STATE),
+                     np.zeros(2 * JOINTS + 1))
 
     @property
     def arrays(self) -> DriveArrays:
@@ -187,17 +243,11 @@ class JointDrives(LeafSystem):
         context.get_mutable_discrete_state(self._torque).set_value(torque)
 
     def _update(self, context, discrete_state):
-        command, state = self._command.Eval(context), self._state.Eval(context)
-        integral = context.get_discrete_state(self._drive).get_value()[3 * JOINTS:]
-        setpoint = context.get_discrete_state(self._setpoint).get_value()
-        target, elapsed = interpolated_target(command, setpoint[:2 * JOINTS], setpoint[-1],
-                                              self._arrays.dt, self._command_period)
-        torque, integral, voltage, current, flags = drive_step(
-            self._arrays, integral, target, command[JOINTS:], state[:JOINTS], state[JOINTS:])
-        discrete_state.set_value(self._setpoint, np.append(command, elapsed))
-        discrete_state.set_value(self._torque, torque)
-        discrete_state.set_value(self._drive, np.concatenate([voltage, current, flags,
-                                                              integral]))
+        drive_period(self._packed, self._arrays.dt, self._command_period,
+                     self._command.Eval(context), self._state.Eval(context),
+                     discrete_state.get_mutable_value(self._torque),
+                     discrete_state.get_mutable_value(self._drive),
+                     discrete_state.get_mutable_value(self._setpoint))
 
 
 def actuation_order(plant: MultibodyPlant) -> list[str]:
