@@ -10,11 +10,37 @@ angles are held with zero rates and `reachability` holds a bit mask of the faili
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.systems.framework import LeafSystem
 
 from sp7_drake.mechanism.geometry import LegVectors
-from sp7_drake.mechanism.kinematics import REACHABLE, STATUS_TEXT, inverse_kinematics
+from sp7_drake.mechanism.kinematics import (REACHABLE, STATUS_TEXT, hexapod_ik,
+                                            inverse_kinematics)
 from sp7_drake.mechanism.rates import joint_rates
+
+
+@njit(cache=True)
+def ik_update(legs: LegVectors, reference: np.ndarray, command: np.ndarray,
+              reachability: np.ndarray) -> None:
+    """One update in place: command (14) holds the previous command and receives the new one,
+    reachability (1) the failing-leg bit mask of reference (12)."""
+    hexapod = np.zeros(6)
+    hexapod[:5] = reference[:5]
+    angles = np.empty(6)
+    status = np.empty(6, dtype=np.int8)
+    hexapod_ik(legs, hexapod, angles, status)
+    failing = 0
+    for i in range(6):
+        if status[i] != REACHABLE:
+            failing |= 1 << i
+    reachability[0] = failing
+    if failing:
+        command[7:] = 0.0
+        return
+    rates = joint_rates(legs, reference[0:6].copy(), reference[6:12].copy(), angles)
+    command[:6] = angles
+    command[6] = reference[5]
+    command[7:] = rates
 
 
 def ik_command(legs: LegVectors, reference: np.ndarray, held: np.ndarray) -> tuple[np.ndarray, int]:
@@ -22,15 +48,9 @@ def ik_command(legs: LegVectors, reference: np.ndarray, held: np.ndarray) -> tup
 
     held (14): the previous command, returned (with zero rates) when a leg fails.
     """
-    joints, status = inverse_kinematics(legs, reference[0:6])
-    failing = int(sum(1 << i for i in range(6) if status[0, i] != REACHABLE))
-    if failing:
-        out = held.copy()
-        out[7:] = 0.0
-        return out, failing
-    rates = joint_rates(legs, np.ascontiguousarray(reference[0:6]),
-                        np.ascontiguousarray(reference[6:12]), joints[0, :6].copy())
-    return np.concatenate([joints[0], rates]), 0
+    command, reachability = np.array(held, dtype=float), np.zeros(1)
+    ik_update(legs, np.ascontiguousarray(reference, dtype=float), command, reachability)
+    return command, int(reachability[0])
 
 
 class InverseKinematics(LeafSystem):
@@ -54,7 +74,6 @@ class InverseKinematics(LeafSystem):
         ik_command(legs, np.r_[initial_pose, np.zeros(6)], np.zeros(14))
 
     def _update(self, context, discrete_state):
-        held = context.get_discrete_state(self._command).get_value()
-        command, failing = ik_command(self._legs, self._reference.Eval(context), held)
-        discrete_state.set_value(self._command, command)
-        discrete_state.set_value(self._reachability, [float(failing)])
+        ik_update(self._legs, self._reference.Eval(context),
+                  discrete_state.get_mutable_value(self._command),
+                  discrete_state.get_mutable_value(self._reachability))
