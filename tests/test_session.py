@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from conftest import examples
 from sp7_drake.live.protocol import (ZERO_POSE, Command, CommandReply, EeTargets,
                                      JointTargets, decode_frame, encode_frame)
-from sp7_drake.live.session import (ControllerSession, Home, Reply, SessionLimits,
+from sp7_drake.live.session import (JITTER_S, ControllerSession, Home, Reply, SessionLimits,
                                     Target)
 
 LIMITS = SessionLimits(lower=(-0.05, -0.05, 0.396, -math.radians(5), -math.radians(5), -math.pi),
@@ -55,9 +55,10 @@ def test_targets_are_executed_only_from_the_client_inside_the_box_and_speed_limi
     (target,) = session.receive(ee(3, (0.3, 0.0, 0.42, 0.5, 0.01, 0.2)), CLIENT, 2.0)
     assert target.pose[0] == 0.05 and target.pose[3] == LIMITS.upper[3]
     assert session.events[-1].kind == "clamped" and "x, roll" in session.events[-1].detail
-    # 10 ms later a jump of 90 mm: at most 0.25 m/s * 0.01 s = 2.5 mm is let through.
+    # 10 ms later a jump of 90 mm: at most 0.25 m/s * (0.01 s + the jitter allowance) is
+    # let through.
     (target,) = session.receive(ee(4, (-0.04, 0.0, 0.42, 0.0, 0.01, 0.2)), CLIENT, 2.01)
-    assert math.isclose(target.pose[0], 0.05 - 0.0025, abs_tol=1e-12)
+    assert math.isclose(target.pose[0], 0.05 - 0.25 * (0.01 + JITTER_S), abs_tol=1e-12)
     assert "faster than the speed limits" in session.events[-1].detail
     (joints,) = session.receive(encode_frame(5, Command.JOINT_TARGETS, JointTargets(
         (0.1,) * 7, (0.0,) * 7).payload()), CLIENT, 2.02)

@@ -16,6 +16,12 @@ import dataclasses
 import struct
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RollPitchYaw, RotationMatrix
+
+from sp7_drake.frames import rpy_matrix
+from sp7_drake.motion.xplane import OGL_TO_ENU, PQR_TO_V
+from sp7_drake.units import DEG, REST_SPECIFIC_FORCE
 
 PLUGIN_FLOATS = 19
 READ_FLOATS = 12
@@ -61,3 +67,54 @@ def decode_control(data: bytes) -> str:
         raise DatagramError(f"unknown control word {data[:8]!r}; known: "
                             f"{', '.join(CONTROL_WORDS)}")
     return word
+
+
+# --- the plugin's motion in the MCA's terms -------------------------------------------------
+# X-Plane reports its attitude as heading psi (clockwise from north), pitch theta (nose up) and
+# roll phi (right wing down) of the aircraft's body axes (forward, right, down) in north, east,
+# down: R_NED_FRD = Rz(psi) Ry(theta) Rx(phi). The MCA works in W = east, north, up and
+# V = forward, left, up (sp7_drake.motion.xplane), so R_WV = NED_TO_ENU R_NED_FRD FLU_TO_FRD.
+NED_TO_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+FLU_TO_FRD = np.diag([1.0, -1.0, -1.0])
+
+
+def attitude_rotation(roll_deg: float, pitch_deg: float, heading_deg: float) -> np.ndarray:
+    """R_WV (3, 3) of an X-Plane attitude [deg] (W east-north-up, V forward-left-up)."""
+    r_ned_frd = rpy_matrix(roll_deg * DEG, pitch_deg * DEG, heading_deg * DEG)
+    return NED_TO_ENU @ r_ned_frd @ FLU_TO_FRD
+
+
+def attitude_angles_deg(r_wv: np.ndarray) -> tuple[float, float, float]:
+    """(roll, pitch, heading) [deg] of R_WV, the inverse of attitude_rotation."""
+    r_ned_frd = NED_TO_ENU.T @ r_wv @ FLU_TO_FRD.T
+    rpy = RollPitchYaw(RotationMatrix(r_ned_frd)).vector() / DEG
+    return float(rpy[0]), float(rpy[1]), float(rpy[2])
+
+
+def vehicle_motion(sample: PluginSample, r_wv: np.ndarray) -> np.ndarray:
+    """(6) the MCA's input from a plugin sample: specific force in V [m/s^2],
+    f_V = R_WV^T (a_W + (0, 0, g)) with the world-frame acceleration a_W of the datagram
+    (X-Plane OpenGL local axes), and the angular velocity in V [rad/s] from P, Q, R."""
+    a_w = OGL_TO_ENU @ np.asarray(sample.acceleration, dtype=float)
+    f_v = r_wv.T @ (a_w + np.array(REST_SPECIFIC_FORCE))
+    omega_v = PQR_TO_V @ np.asarray(sample.rates_deg_s, dtype=float) * DEG
+    return np.concatenate([f_v, omega_v])
+
+
+def plugin_sample(t: float, motion: np.ndarray, r_wv: np.ndarray, groundspeed: float = 0.0,
+                  mass: float = 0.0) -> PluginSample:
+    """The datagram content a plugin sends for the MCA input motion (6) at attitude R_WV:
+    the inverse of vehicle_motion (for emulators and tests)."""
+    motion = np.asarray(motion, dtype=float)
+    a_w = r_wv @ motion[0:3] - np.array(REST_SPECIFIC_FORCE)
+    return PluginSample(float(t), tuple(OGL_TO_ENU.T @ a_w), attitude_angles_deg(r_wv),
+                        tuple(PQR_TO_V @ motion[3:6] / DEG), groundspeed, mass)
+
+
+def propagate_attitude(r_wv: np.ndarray, omega_v: np.ndarray, dt: float) -> np.ndarray:
+    """R_WV after dt [s] of constant body rate omega_v (3) [rad/s]."""
+    angle = float(np.linalg.norm(omega_v)) * dt
+    if angle == 0.0:
+        return r_wv.copy()
+    step = RotationMatrix(AngleAxis(angle, np.asarray(omega_v, float) / np.linalg.norm(omega_v)))
+    return r_wv @ step.matrix()

@@ -25,6 +25,9 @@ from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameErro
 WATCHDOG_S = 2.0
 """Silence after which the session ends [s]: the lab's C# client declares the controller
 lost after 2 s without a datagram, and both clients send ALIVE at least every 0.5 s."""
+JITTER_S = 0.02
+"""Arrival jitter [s] the speed check allows: two targets the network delivers together are
+as far apart as the client meant, not a jump."""
 _REPLIED = (Command.CONNECT, Command.DISCONNECT, Command.RESET, Command.HALT, Command.START,
             Command.STOP, Command.ZERO)
 
@@ -152,7 +155,12 @@ class ControllerSession:
 
     def _ee_target(self, frame, now, source):
         target = EeTargets.from_payload(frame.payload)
-        pose = np.array(target.positions)
+        pose = self.limit_pose(np.array(target.positions), now, source)
+        return [Target(tuple(pose), tuple(target.velocities), frame.packet_id)]
+
+    def limit_pose(self, pose: np.ndarray, now: float, source=None) -> np.ndarray:
+        """pose (6) clamped into the box, then to the speed limits from the last executed
+        target (each clamp logged); it becomes the last executed target."""
         lower, upper = np.array(self.limits.lower), np.array(self.limits.upper)
         inside = np.clip(pose, lower, upper)
         if np.any(inside != pose):
@@ -160,13 +168,19 @@ class ControllerSession:
             self._event(now, "clamped", f"target outside the box in {', '.join(axes)}", source)
         if self._last_target is not None:
             previous, then = self._last_target
-            step = np.array(self.limits.speed) * max(now - then, 0.0)
+            step = np.array(self.limits.speed) * (max(now - then, 0.0) + JITTER_S)
             limited = np.clip(inside, previous - step, previous + step)
             if np.any(limited != inside):
                 self._event(now, "clamped", "target jumps faster than the speed limits", source)
             inside = limited
         self._last_target = (inside, now)
-        return [Target(tuple(inside), tuple(target.velocities), frame.packet_id)]
+        return inside
+
+    def reject(self, now: float, reason: str, source=None) -> None:
+        """Count and log a datagram the caller could not execute after all (e.g. joint
+        targets without a forward-kinematics solution)."""
+        self.counts["accepted"] -= 1
+        self._reject(now, reason, source)
 
     def tick(self, now: float) -> list:
         """The watchdog: a connected client silent for watchdog_s ends the session."""

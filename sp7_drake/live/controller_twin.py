@@ -1,0 +1,110 @@
+"""The twin standing in for the SP7 controller: target follower -> controller twin (IK ->
+drives -> plant -> sensors), advanced by the caller to the wall clock.
+
+The follower (sp7_drake.live.follower) runs at the twin's command rate in the commanded box
+(the prescribed box shrunk by the pipeline's tracking margin) with the MCA's motion
+envelope as its speed and acceleration limits, so whatever targets arrive, the reference
+the drives get is one they can follow inside the box.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+
+from sp7_drake.live.follower import TargetFollower, follower_limits, goal_vector
+from sp7_drake.live.protocol import ZERO_POSE
+from sp7_drake.mca.params import box_si, envelope_si
+from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.twin.builder import AddTwinViewers, MakeSp7Twin
+from sp7_drake.twin.pipeline import PipelineParts
+from sp7_drake.twin.poses import task_poses_from_states
+from sp7_drake.twin.simulate import initial_state
+
+COMMAND_RATE_HZ = 250.0
+"""The controller twin's IK and follower rate [Hz] (targets arrive at ~60 Hz)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TwinStatus:
+    """What the controller reports (MOTION_DATA) and logs, at one instant."""
+
+    t: float                       # simulated time [s]
+    platform_pose: np.ndarray      # (6) true task pose [m, rad], yaw incl. the seat
+    platform_target: np.ndarray    # (12) the follower's output (the IK's reference)
+    joint_positions: np.ndarray    # (7) [rad]
+    joint_velocities: np.ndarray   # (7) [rad/s]
+    joint_references: np.ndarray   # (14) IK angles [rad] and rates [rad/s]
+    ik_status: int                 # failing-leg bit mask, 0 = reachable
+    actuation: np.ndarray          # (7) [N m]
+    drive_flags: np.ndarray        # (7) saturation flags per drive
+
+
+def box_arrays(mca_params) -> tuple[np.ndarray, np.ndarray]:
+    box = box_si(mca_params.workspace)
+    return (np.array([box[a][0] for a in POSE_AXES]), np.array([box[a][1] for a in POSE_AXES]))
+
+
+class ControllerTwin:
+    """Build once, then `set_goal` when a target is executed and `advance_to` the clock."""
+
+    def __init__(self, parts: PipelineParts, command_rate_hz: float = COMMAND_RATE_HZ,
+                 meshcat=None):
+        self.parts = parts
+        commanded = parts.commanded_mca
+        lower, upper = box_arrays(commanded)
+        speed, acceleration = envelope_si(commanded.envelope)
+        self.twin = MakeSp7Twin(None, parts.geometry, parts.actuators, parts.plant_options,
+                                parts.sensors, parts.config.seed, command_rate_hz)
+        builder = DiagramBuilder()
+        follower = builder.AddNamedSystem("target_follower", TargetFollower(
+            follower_limits(speed, acceleration, lower, upper, 1.0 / command_rate_hz),
+            ZERO_POSE))
+        twin = builder.AddNamedSystem("sp7_twin", self.twin.diagram)
+        builder.Connect(follower.GetOutputPort("platform_target"),
+                        twin.GetInputPort("platform_target"))
+        self.visualizer = None
+        if meshcat is not None:
+            self.visualizer = AddTwinViewers(builder, twin, self.twin, meshcat,
+                                             parts.plant_options.loop_model)
+        self.diagram = builder.Build()
+        self.diagram.set_name("sp7_controller_twin")
+        self.simulator = Simulator(self.diagram)
+        self.context = self.simulator.get_mutable_context()
+        initial_state(self.twin, parts.actuators, self.context)
+        self._follower, self._twin_system = follower, twin
+        self._follower_context = follower.GetMyMutableContextFromRoot(self.context)
+        self._twin_context = twin.GetMyContextFromRoot(self.context)
+        self.set_goal(ZERO_POSE, np.zeros(6), 0.0)
+        self.simulator.Initialize()
+
+    def set_goal(self, pose, twist, arrival_s: float) -> None:
+        """The follower moves toward pose (6) carried by twist (6) from arrival_s [s]."""
+        self._follower.GetInputPort("goal").FixValue(
+            self._follower_context, goal_vector(pose, twist, arrival_s))
+
+    def advance_to(self, t: float) -> None:
+        self.simulator.AdvanceTo(t)
+
+    def time(self) -> float:
+        return self.context.get_time()
+
+    def status(self) -> TwinStatus:
+        def out(name):
+            return self._twin_system.GetOutputPort(name).Eval(self._twin_context)
+
+        state = out("plant_state")
+        drive = out("drive_state")
+        return TwinStatus(
+            t=self.context.get_time(),
+            platform_pose=task_poses_from_states(self.twin.plant, state[None, :])[0],
+            platform_target=self._follower.GetOutputPort("platform_target").Eval(
+                self._follower_context).copy(),
+            joint_positions=out("joint_positions").copy(),
+            joint_velocities=out("joint_velocities").copy(),
+            joint_references=out("joint_references").copy(),
+            ik_status=int(out("ik_status")[0]), actuation=out("actuation").copy(),
+            drive_flags=np.asarray(drive[14:21]).copy())

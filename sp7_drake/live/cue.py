@@ -1,0 +1,445 @@
+"""`sp7 cue`: the cueing manager. Game plugin datagrams in (UDP :22608), the MCA Diagram run
+live at its rate, EE_TARGETS (or JOINT_TARGETS) out to an SP7 controller (UDP :18004),
+the lab's control words on UDP :22609.
+
+One loop, one thread, paced by the MCA's ticks. The session with the controller: CONNECT
+(retried every RETRY_S until a CMD_REPLY that echoes its packet_id), ALIVE every ALIVE_S while
+connected, one packet_id counter for every datagram sent (as the lab's clients). A plugin
+session starts with its first datagram while started; its first `grace` ticks only filter
+(the lab's 103), then every tick sends a target. Every target passes the motion envelope
+from the controller's zero pose (so the first one does not jump from 0.401 m to the MCA's
+neutral) and is checked inside the prescribed box after Q16.16 truncation; none outside is
+ever sent. Input lost for `input_timeout_s` (no valid datagram) washes out: the MCA is fed the
+vehicle at rest, so it returns to neutral within its tilt and rate limits; then RESET ends
+the session (the controller takes the platform home).
+
+Control words (docs/sp7_protocol.md section 8): CONN (connect; "OK" once connected), STRT
+("OK" if connected, else "NO"; nothing if already started), STOP (RESET; "OK", or "NO" when
+not connected), DISC (DISCONNECT; unlike the lab's manager it also clears `started`), STAT
+("msgReceived <n> motionDataReceived <m>"), QUIT ("OK", RESET and DISCONNECT if connected,
+exit). "ENDSESSION" goes to the last control sender when input loss ends a session.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+import pathlib
+import select
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from sp7_drake.live.follower import EnvelopeFollower, follower_limits
+from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
+from sp7_drake.live.plugin import (DatagramError, attitude_rotation, decode_control,
+                                   decode_plugin, propagate_attitude, vehicle_motion)
+from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameError,
+                                     JointTargets, ReplyCode, ZERO_POSE, decode_frame,
+                                     encode_frame, from_q16, to_q16)
+from sp7_drake.live.resampler import PluginResampler
+from sp7_drake.live.udp import bound_socket, drain, send
+from sp7_drake.mca.builder import MakeClassicalMca
+from sp7_drake.mca.params import ClassicalMcaParams, box_si, envelope_si, neutral_pose
+from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
+from sp7_drake.mechanism.kinematics import inverse_kinematics
+from sp7_drake.outputs import json_safe
+from sp7_drake.units import REST_SPECIFIC_FORCE
+
+ALIVE_S = 0.5
+"""ALIVE period while connected [s] (the lab's C++ client)."""
+RETRY_S = 0.5
+"""CONNECT retry period [s]."""
+GRACE_TICKS = 103
+"""Ticks of a new session that only filter (the lab's gracePeriod)."""
+WASHED_OUT = np.array([1e-3] * 3 + [math.radians(0.1)] * 3)
+"""Distance of the reference from neutral [m, rad] below which the washout is complete."""
+MAX_WASHOUT_S = 30.0
+"""Longest a washout may run before RESET ends the session anyway [s]."""
+
+
+class Link(enum.Enum):
+    IDLE = "idle"
+    CONNECTING = "connecting"
+    CONNECTED = "connected"
+
+
+@dataclasses.dataclass(frozen=True)
+class CueOptions:
+    listen: tuple[str, int] = ("127.0.0.1", 22608)
+    control: tuple[str, int] = ("127.0.0.1", 22609)
+    controller: tuple[str, int] = ("127.0.0.1", 18004)
+    joint_targets: bool = False
+    grace_ticks: int = GRACE_TICKS
+    input_timeout_s: float = 0.5
+    connect_tries: int = 0              # 0: retry until connected
+    wait_for_control: bool = False      # False: connect and start on its own
+    attitude: str = "plugin"            # "plugin" (fields 4-6) or "rates" (integrated)
+    duration_s: float | None = None
+    delay_s: float = 0.025
+
+
+class LiveMca:
+    """The MCA Diagram stepped one tick at a time with the sample it is given."""
+
+    def __init__(self, params: ClassicalMcaParams):
+        self.dt = 1.0 / params.sample_rate_hz
+        self.diagram = MakeClassicalMca(params)
+        self.simulator = Simulator(self.diagram)
+        self.context = self.simulator.get_mutable_context()
+        self._input = self.diagram.GetInputPort("vehicle_motion")
+        self._reference = self.diagram.GetOutputPort("platform_reference")
+        self._tilt = self.diagram.GetOutputPort("tilt")
+        self._input.FixValue(self.context, np.array([*REST_SPECIFIC_FORCE, 0.0, 0.0, 0.0]))
+        self.simulator.Initialize()
+        self.k = 0
+
+    def step(self, motion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The platform reference (12) and tilt (2) after the next sample of motion (6)."""
+        self._input.FixValue(self.context, motion)
+        # Stop half a sample after the update at k dt, so the outputs hold sample k.
+        self.simulator.AdvanceTo((self.k + 0.5) * self.dt)
+        self.k += 1
+        return (self._reference.Eval(self.context).copy(), self._tilt.Eval(self.context).copy())
+
+
+class CueManager:
+    def __init__(self, params: ClassicalMcaParams, prescribed: ClassicalMcaParams,
+                 options: CueOptions, out: pathlib.Path, geometry: Sp7Geometry | None = None,
+                 clock=time.monotonic):
+        self.params, self.options, self.clock = params, options, clock
+        self.dt = 1.0 / params.sample_rate_hz
+        self.mca = LiveMca(params)
+        self.neutral = np.array(neutral_pose(params))
+        box = box_si(params.workspace)
+        lower = np.array([box[a][0] for a in POSE_AXES])
+        upper = np.array([box[a][1] for a in POSE_AXES])
+        speed, acceleration = envelope_si(params.envelope)
+        self._limits = follower_limits(speed, acceleration, lower, upper, self.dt)
+        outer = box_si(prescribed.workspace)
+        self._lower = np.array([outer[a][0] for a in POSE_AXES])
+        self._upper = np.array([outer[a][1] for a in POSE_AXES])
+        self._legs = leg_vectors(geometry or Sp7Geometry())
+        self.plugin_sock = bound_socket(options.listen, "--listen")
+        self.control_sock = bound_socket(options.control, "--control")
+        self.controller_sock = bound_socket(("127.0.0.1", 0), "the controller link")
+        self.resampler = PluginResampler(options.delay_s)
+        self.link = Link.IDLE
+        self.started = False
+        self.streaming = False     # a plugin session is active
+        self.washing_out: float | None = None
+        self.grace_left = 0
+        self.packet_id = 0
+        self.connect_id: int | None = None
+        self.connect_tries = 0
+        self.next_retry = math.inf
+        self.next_alive = math.inf
+        self.control_reply_to = None
+        self.pending_conn_reply = None
+        self.quit = False
+        self._ramp: EnvelopeFollower | None = None
+        self._previous_joints: np.ndarray | None = None
+        self._attitude: np.ndarray | None = None
+        self._last_plugin_t: float | None = None
+        self.counts = {"plugin_datagrams": 0, "plugin_invalid": 0, "plugin_stale": 0,
+                       "control_words": 0, "control_invalid": 0, "controller_datagrams": 0,
+                       "motion_data": 0, "controller_invalid": 0, "connect_sent": 0,
+                       "alive_sent": 0, "targets_sent": 0, "reset_sent": 0,
+                       "disconnect_sent": 0, "sessions": 0, "washouts": 0,
+                       "late_ticks": 0, "ticks": 0, "clamped_targets": 0}
+        self._sent = CsvStream(out / "sent.csv", (
+            "t", "packet_id", "command", *[f"v{i}" for i in range(14)]))
+        self._reference = CsvStream(out / "reference.csv", (
+            "t", "fx", "fy", "fz", "wx", "wy", "wz", *POSE_AXES,
+            *[f"v{a}" for a in POSE_AXES], "tilt_roll", "tilt_pitch"))
+        self._events = CsvStream(out / "events.csv", event_columns())
+        self.started_monotonic: float | None = None
+        self._start = 0.0
+
+    # --- helpers ---------------------------------------------------------------------
+    def now(self) -> float:
+        return self.clock() - self._start
+
+    def event(self, kind: str, detail: str, source=None) -> None:
+        self._events.row([self.now(), kind, detail, endpoint_text(source)])
+
+    def _send_controller(self, command: Command, payload: bytes = b"", values=()) -> int:
+        packet_id = self.packet_id
+        self.packet_id = (self.packet_id + 1) & 0xFFFFFFFF
+        if send(self.controller_sock, encode_frame(packet_id, command, payload),
+                self.options.controller):
+            self._sent.row([self.now(), packet_id, command.name, *values,
+                            *[""] * (14 - len(values))])
+        return packet_id
+
+    # --- the controller link ---------------------------------------------------------
+    def connect(self) -> None:
+        if self.link == Link.CONNECTED:
+            return
+        self.link = Link.CONNECTING
+        self.connect_tries = 0
+        self.next_retry = self.now()
+
+    def _retry_connect(self, now: float) -> None:
+        if self.link != Link.CONNECTING or now < self.next_retry:
+            return
+        limit = self.options.connect_tries
+        if limit and self.connect_tries >= limit:
+            self.event("no_connection", f"no CMD_REPLY to {self.connect_tries} CONNECTs")
+            self.link = Link.IDLE
+            self.next_retry = math.inf
+            return
+        if self.connect_tries == 10:
+            self.event("no_reply_yet", "no CMD_REPLY to 10 CONNECTs; still trying")
+        self.connect_id = self._send_controller(Command.CONNECT)
+        self.counts["connect_sent"] += 1
+        self.connect_tries += 1
+        self.next_retry = now + RETRY_S
+
+    def disconnect(self) -> None:
+        if self.link != Link.IDLE:
+            self._send_controller(Command.DISCONNECT)
+            self.counts["disconnect_sent"] += 1
+        self.link = Link.IDLE
+        self.started = False
+        self._end_session("disconnect", reset=False)
+
+    def _controller_datagram(self, data: bytes, source) -> None:
+        self.counts["controller_datagrams"] += 1
+        try:
+            frame = decode_frame(data)
+        except FrameError as e:
+            self.counts["controller_invalid"] += 1
+            self.event("rejected", f"from the controller: {e}", source)
+            return
+        if frame.command == Command.MOTION_DATA:
+            self.counts["motion_data"] += 1
+            return
+        if frame.command != Command.CMD_REPLY:
+            return
+        reply = CommandReply.from_payload(frame.payload)
+        if self.link == Link.CONNECTING and reply.orig_command == Command.CONNECT and \
+                frame.packet_id == self.connect_id:
+            if reply.code == ReplyCode.OK:
+                self.link = Link.CONNECTED
+                self.next_alive = self.now() + ALIVE_S
+                self.next_retry = math.inf
+                self.event("connected", f"CMD_REPLY to CONNECT {frame.packet_id}", source)
+                if not self.options.wait_for_control:
+                    self.started = True
+                if self.pending_conn_reply is not None:
+                    send(self.control_sock, b"OK", self.pending_conn_reply)
+                    self.pending_conn_reply = None
+            else:
+                self.event("refused", f"CONNECT answered with code {reply.code}", source)
+
+    # --- control words ---------------------------------------------------------------
+    def _control(self, data: bytes, source) -> None:
+        self.counts["control_words"] += 1
+        try:
+            word = decode_control(data)
+        except DatagramError as e:
+            self.counts["control_invalid"] += 1
+            self.event("rejected", str(e), source)
+            return
+        self.control_reply_to = source
+        self.event("control", word, source)
+        reply = None
+        if word == "CONN":
+            if self.link == Link.CONNECTED:
+                reply = b"OK"
+            else:
+                self.pending_conn_reply = source
+                self.connect()
+        elif word == "STRT":
+            if not self.started:
+                if self.link == Link.CONNECTED:
+                    self.started = True
+                    reply = b"OK"
+                else:
+                    reply = b"NO"
+        elif word == "STOP":
+            if self.link == Link.CONNECTED:
+                self._end_session("STOP", reset=True)
+                self.started = False
+                reply = b"OK"
+            else:
+                reply = b"NO"
+        elif word == "DISC":
+            self.disconnect()
+        elif word == "STAT":
+            reply = (f"msgReceived {self.counts['controller_datagrams']} "
+                     f"motionDataReceived {self.counts['motion_data']}").encode()
+        elif word == "QUIT":
+            reply = b"OK"
+            self.quit = True
+        if reply is not None:
+            send(self.control_sock, reply, source)
+
+    # --- the plugin stream -----------------------------------------------------------
+    def _plugin(self, data: bytes, source) -> None:
+        self.counts["plugin_datagrams"] += 1
+        try:
+            sample = decode_plugin(data)
+        except DatagramError as e:
+            self.counts["plugin_invalid"] += 1
+            self.event("rejected", str(e), source)
+            return
+        if not self.started:
+            return
+        if self.options.attitude == "plugin" or self._attitude is None:
+            self._attitude = attitude_rotation(*sample.attitude_deg)
+        elif self._last_plugin_t is not None and sample.t > self._last_plugin_t:
+            omega = vehicle_motion(sample, self._attitude)[3:6]
+            self._attitude = propagate_attitude(self._attitude, omega,
+                                                sample.t - self._last_plugin_t)
+        motion = vehicle_motion(sample, self._attitude)
+        why = self.resampler.add(sample.t, motion, self.now())
+        if why is not None:
+            self.counts["plugin_stale"] += 1
+            self.event("dropped", why, source)
+            return
+        self._last_plugin_t = sample.t
+        if not self.streaming and self.washing_out is None:
+            self._start_session(source)
+
+    def _start_session(self, source) -> None:
+        self.streaming = True
+        self.counts["sessions"] += 1
+        self.grace_left = self.options.grace_ticks
+        self._ramp = EnvelopeFollower(self._limits, ZERO_POSE)
+        self._previous_joints = None
+        self.event("session", "START SESSION", source)
+
+    def _end_session(self, why: str, reset: bool) -> None:
+        if reset and self.link == Link.CONNECTED:
+            self._send_controller(Command.RESET)
+            self.counts["reset_sent"] += 1
+        if self.streaming or self.washing_out is not None:
+            self.event("session", f"END SESSION ({why})")
+        self.streaming = False
+        self.washing_out = None
+        self._ramp = None
+        self.resampler = PluginResampler(self.options.delay_s)
+        self._last_plugin_t = None
+        self._attitude = None
+
+    # --- one tick --------------------------------------------------------------------
+    def tick(self, now: float) -> None:
+        self._retry_connect(now)
+        if self.link == Link.CONNECTED and now >= self.next_alive:
+            self._send_controller(Command.ALIVE)
+            self.counts["alive_sent"] += 1
+            self.next_alive += ALIVE_S
+            if self.next_alive < now:
+                self.next_alive = now + ALIVE_S
+        rest = np.array([*REST_SPECIFIC_FORCE, 0.0, 0.0, 0.0])
+        if self.streaming and self.washing_out is None and \
+                now - self.resampler.last_arrival > self.options.input_timeout_s:
+            self.washing_out = now
+            self.counts["washouts"] += 1
+            self.event("washout", f"no plugin datagram for {self.options.input_timeout_s:g} s")
+        if self.washing_out is not None:
+            motion = rest
+        else:
+            sampled = self.resampler.at(now) if self.streaming else None
+            motion = rest if sampled is None else sampled
+        reference, tilt = self.mca.step(motion)
+        if not (self.streaming or self.washing_out is not None):
+            return
+        self._reference.row([now, *motion, *reference, *tilt])
+        if self.washing_out is not None and (
+                np.all(np.abs(reference[:6] - self.neutral) < WASHED_OUT)
+                or now - self.washing_out > MAX_WASHOUT_S):
+            self._end_session("input lost, washed out", reset=True)
+            if self.control_reply_to is not None:
+                send(self.control_sock, b"ENDSESSION", self.control_reply_to)
+            return
+        if self.grace_left > 0:
+            self.grace_left -= 1
+            return
+        if self.link == Link.CONNECTED:
+            self._send_target(self._ramp.step(reference[:6]))
+
+    def _send_target(self, target: np.ndarray) -> None:
+        pose, twist = target[:6], target[6:]
+        inside = np.clip(pose, self._lower, self._upper)
+        if np.any(inside != pose):
+            self.counts["clamped_targets"] += 1
+            self.event("clamped", "target outside the box (not sent as computed)")
+        wire = from_q16(to_q16(inside))
+        if np.any(wire < self._lower) or np.any(wire > self._upper):
+            wire = np.clip(wire, self._lower, self._upper)
+        if self.options.joint_targets:
+            joints, ok = inverse_kinematics(self._legs, wire)
+            if not bool(np.all(ok)):
+                self.event("unreachable", "IK failed; target not sent")
+                return
+            q = joints[0]
+            qd = np.zeros(7) if self._previous_joints is None else \
+                (q - self._previous_joints) / self.dt
+            self._previous_joints = q
+            self._send_controller(Command.JOINT_TARGETS, JointTargets(tuple(q), tuple(qd))
+                                  .payload(), values=(*q, *qd))
+        else:
+            self._send_controller(Command.EE_TARGETS, EeTargets(tuple(wire), tuple(twist))
+                                  .payload(), values=(*wire, *twist))
+        self.counts["targets_sent"] += 1
+
+    # --- the loop --------------------------------------------------------------------
+    def run(self, stop=lambda: False) -> dict:
+        self._start = self.clock()
+        self.started_monotonic = self._start
+        if not self.options.wait_for_control:
+            self.connect()
+        next_tick = 0.0
+        sockets = [self.plugin_sock, self.control_sock, self.controller_sock]
+        handlers = {self.plugin_sock: self._plugin, self.control_sock: self._control,
+                    self.controller_sock: self._controller_datagram}
+        try:
+            while not stop() and not self.quit:
+                now = self.now()
+                if self.options.duration_s is not None and now >= self.options.duration_s:
+                    break
+                wait = next_tick - now
+                readable = select.select(sockets, [], [], max(wait, 0.0))[0] \
+                    if wait > 0 else sockets
+                for sock in readable:
+                    for data, source in drain(sock):
+                        handlers[sock](data, source)
+                now = self.now()
+                if now < next_tick:
+                    continue
+                self.counts["ticks"] += 1
+                if now > next_tick + self.dt:
+                    self.counts["late_ticks"] += 1
+                self.tick(now)
+                next_tick += self.dt
+                if next_tick < now - 1.0:  # a long stall: do not replay a second of ticks
+                    next_tick = now
+        finally:
+            if self.link == Link.CONNECTED:
+                self._end_session("the manager stops", reset=True)
+                self.disconnect()
+            for sock in sockets:
+                sock.close()
+            for stream in (self._sent, self._reference, self._events):
+                stream.close()
+        return self.summary()
+
+    def summary(self) -> dict:
+        return json_safe({
+            "clock_origin_monotonic_s": self.started_monotonic,
+            "rate_hz": self.params.sample_rate_hz,
+            "listen": endpoint_text(self.options.listen),
+            "control": endpoint_text(self.options.control),
+            "controller": endpoint_text(self.options.controller),
+            "targets": "JOINT_TARGETS" if self.options.joint_targets else "EE_TARGETS",
+            "counts": dict(self.counts),
+            "resampler": dict(self.resampler.counts),
+            "sent_rows": self._sent.rows,
+            "late_tick_share": self.counts["late_ticks"] / max(self.counts["ticks"], 1),
+        })
