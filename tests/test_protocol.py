@@ -108,8 +108,10 @@ def test_plugin_datagrams_and_control_words():
         decode_plugin(data[:47])
     with pytest.raises(DatagramError, match="80-byte"):
         decode_plugin(data + bytes(4))
-    with pytest.raises(DatagramError, match="value 3 is not finite"):
+    with pytest.raises(DatagramError, match=r"value 3 \(local_az\) is not finite"):
         decode_plugin(data[:12] + struct.pack("<f", float("inf")) + data[16:])
+    with pytest.raises(DatagramError, match=r"value 8 \(Q\) = 1e\+06 lies beyond"):
+        decode_plugin(data[:32] + struct.pack("<f", 1e6) + data[36:])
     assert decode_control(b"CONN\0") == "CONN" and decode_control(b"STRTxyz") == "STRT"
     with pytest.raises(DatagramError, match="unknown control word"):
         decode_control(b"conn")

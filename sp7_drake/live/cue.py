@@ -127,6 +127,7 @@ class CueManager:
         self.control_sock = bound_socket(options.control, "--control")
         self.controller_sock = bound_socket(("127.0.0.1", 0), "the controller link")
         self.resampler = PluginResampler(options.delay_s)
+        self.resampler_totals: dict[str, int] = {}
         self.link = Link.IDLE
         self.started = False
         self.streaming = False     # a plugin session is active
@@ -323,6 +324,8 @@ class CueManager:
         self.streaming = False
         self.washing_out = None
         self._ramp = None
+        for name, count in self.resampler.counts.items():
+            self.resampler_totals[name] = self.resampler_totals.get(name, 0) + count
         self.resampler = PluginResampler(self.options.delay_s)
         self._last_plugin_t = None
         self._attitude = None
@@ -366,6 +369,9 @@ class CueManager:
 
     def _send_target(self, target: np.ndarray) -> None:
         pose, twist = target[:6], target[6:]
+        if not np.all(np.isfinite(target)):
+            self.event("not_sent", "the MCA's target is not finite")
+            return
         inside = np.clip(pose, self._lower, self._upper)
         if np.any(inside != pose):
             self.counts["clamped_targets"] += 1
@@ -439,7 +445,8 @@ class CueManager:
             "controller": endpoint_text(self.options.controller),
             "targets": "JOINT_TARGETS" if self.options.joint_targets else "EE_TARGETS",
             "counts": dict(self.counts),
-            "resampler": dict(self.resampler.counts),
+            "resampler": {name: self.resampler_totals.get(name, 0) + count
+                          for name, count in self.resampler.counts.items()},
             "sent_rows": self._sent.rows,
             "late_tick_share": self.counts["late_ticks"] / max(self.counts["ticks"], 1),
         })

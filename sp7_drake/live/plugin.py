@@ -4,7 +4,8 @@ A plugin datagram is little-endian float32s; the lab's X-Plane and MSFS plugins 
 bytes), of which the cueing manager reads the first 12: t [s], local_ax, local_ay, local_az
 [m/s^2, X-Plane's OpenGL local frame], roll, pitch, yaw [deg], P, Q, R [deg/s], groundspeed
 [m/s], mass [kg]. Unlike the lab's manager (which reads 48 bytes of whatever arrives), a
-datagram here must hold 12 to 19 whole floats, the first 12 finite.
+datagram here must hold 12 to 19 whole floats, the first 12 finite and the first 10 within
+PLUGIN_BOUNDS.
 
 Control words: the first 4 bytes, case-sensitive, trailing bytes ignored (MSFS sends
 "CONN\\0"): QUIT, CONN, DISC, STRT, STOP, STAT.
@@ -26,6 +27,11 @@ from sp7_drake.units import DEG, REST_SPECIFIC_FORCE
 PLUGIN_FLOATS = 19
 READ_FLOATS = 12
 CONTROL_WORDS = ("QUIT", "CONN", "DISC", "STRT", "STOP", "STAT")
+FIELD_NAMES = ("t", "local_ax", "local_ay", "local_az", "roll", "pitch", "heading", "P", "Q",
+               "R", "groundspeed", "mass")
+PLUGIN_BOUNDS = np.array([1e9] + [1000.0] * 3 + [3600.0] * 3 + [36000.0] * 3)
+"""Largest |value| of the first ten fields: time [s]; acceleration [m/s^2] (about 100 g, as
+the recording readers); angles [deg] (ten turns); rates [deg/s] (100 turns per second)."""
 
 
 class DatagramError(ValueError):
@@ -50,7 +56,12 @@ def decode_plugin(data: bytes) -> PluginSample:
     v = np.frombuffer(data, dtype="<f4", count=READ_FLOATS).astype(float)
     if not np.all(np.isfinite(v)):
         bad = int(np.flatnonzero(~np.isfinite(v))[0])
-        raise DatagramError(f"plugin value {bad} is not finite")
+        raise DatagramError(f"plugin value {bad} ({FIELD_NAMES[bad]}) is not finite")
+    beyond = np.flatnonzero(np.abs(v[:10]) > PLUGIN_BOUNDS)
+    if beyond.size:
+        i = int(beyond[0])
+        raise DatagramError(f"plugin value {i} ({FIELD_NAMES[i]}) = {v[i]:g} lies beyond any "
+                            f"vehicle's motion (|value| <= {PLUGIN_BOUNDS[i]:g})")
     return PluginSample(v[0], tuple(v[1:4]), tuple(v[4:7]), tuple(v[7:10]), v[10], v[11])
 
 
