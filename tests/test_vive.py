@@ -14,9 +14,10 @@ from pydrake.systems.analysis import Simulator
 
 from sp7_drake.config import ParameterError
 from sp7_drake.vive import model as vive_model
-from sp7_drake.vive.device import IDENTITY_POSE, FramePoseSource, ViveDevice, pose_to_transform
+from sp7_drake.vive.device import IDENTITY_POSE, ViveDevice, pose_to_transform
 from sp7_drake.vive.params import (DeviceParams, ViveParams, check_vive_params,
                                            load_vive_params, problems_of)
+from sp7_drake.vive.plant_frames import PlantFrames
 
 SENSORS = pathlib.Path(__file__).resolve().parents[1] / "params" / "sp7_sensors.yaml"
 
@@ -184,24 +185,26 @@ def test_device_system_equals_the_trajectory_model_and_holds_on_loss():
         assert np.array_equal(poses[i], poses[i - 1])
 
 
-def test_frame_pose_source_matches_plant():
+def _frames_of(system, plant, plant_context):
+    context = system.CreateDefaultContext()
+    system.GetInputPort("plant_state").FixValue(
+        context, plant.get_state_output_port().Eval(plant_context))
+    return system.GetOutputPort("frames").Eval(context)
+
+
+def test_plant_frames_match_plant():
     plant = MultibodyPlant(0.0)
     body = plant.AddRigidBody("b", SpatialInertia.SolidBoxWithMass(1.0, 0.1, 0.1, 0.1))
     plant.Finalize()
     X_BF = RigidTransform(RollPitchYaw(0.1, 0.0, 0.2), [0.0, 0.2, 0.5])
-    source = FramePoseSource(plant, "b", X_BF)
+    source = PlantFrames(plant, [("b", X_BF)])
     plant_context = plant.CreateDefaultContext()
     X_WB = RigidTransform(RollPitchYaw(0.3, -0.2, 1.0), [1.0, 2.0, 3.0])
     V_WB = SpatialVelocity(np.array([0.1, -0.4, 0.7]), np.array([0.5, 0.0, -0.2]))
     plant.SetFreeBodyPose(plant_context, body, X_WB)
     plant.SetFreeBodySpatialVelocity(plant_context, body, V_WB)
-    context = source.CreateDefaultContext()
-    source.GetInputPort("body_poses").FixValue(
-        context, plant.get_body_poses_output_port().Eval(plant_context))
-    source.GetInputPort("body_spatial_velocities").FixValue(
-        context, plant.get_body_spatial_velocities_output_port().Eval(plant_context))
-    pose = source.GetOutputPort("pose").Eval(context)
-    velocity = source.GetOutputPort("velocity").Eval(context)
+    frames = _frames_of(source, plant, plant_context)
+    pose, velocity = frames[:7], frames[7:13]
     X_WF = X_WB.multiply(X_BF)
     assert np.allclose(pose[:3], X_WF.translation())
     assert pose[3] >= 0.0
@@ -209,6 +212,58 @@ def test_frame_pose_source_matches_plant():
     w, v = np.array([0.1, -0.4, 0.7]), np.array([0.5, 0.0, -0.2])
     p_W = X_WB.rotation().multiply(X_BF.translation())
     assert np.allclose(velocity, np.concatenate([w, v + np.cross(w, p_W)]))
+
+
+@pytest.mark.parametrize("loop_model", ["massless_rods", "rods"])
+def test_plant_frames_on_sp7_equal_drakes_kinematics(loop_model):
+    """Platform and seat frames from the state vector == the plant's own body poses and
+    spatial velocities (the platform's quaternion left off unit length, as a discrete
+    plant's state may hold it)."""
+    from pydrake.systems.framework import DiagramBuilder
+    from sp7_drake.mechanism.geometry import Sp7Geometry
+    from sp7_drake.mechanism.plant import AddSp7Plant, PlantOptions
+
+    plant, _, _ = AddSp7Plant(DiagramBuilder(), Sp7Geometry(), PlantOptions(2e-3, loop_model))
+    X_SH = RigidTransform(RollPitchYaw(0.1, -0.2, 0.3), [0.05, -0.02, 0.75])
+    X_PT = RigidTransform(RollPitchYaw(0.0, 0.3, -0.1), [0.25, 0.0, 0.02])
+    frames = [("platform", RigidTransform()), ("platform", X_PT), ("seat", X_SH)]
+    system = PlantFrames(plant, frames)
+    plant_context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        plant.SetPositionsAndVelocities(plant_context,
+                                        rng.normal(0.0, 1.0, plant.num_multibody_states()))
+        got = _frames_of(system, plant, plant_context)
+        for k, (name, X_BF) in enumerate(frames):
+            body = plant.GetBodyByName(name)
+            X_WB = plant.EvalBodyPoseInWorld(plant_context, body)
+            V_WF = plant.EvalBodySpatialVelocityInWorld(plant_context, body).Shift(
+                X_WB.rotation().multiply(X_BF.translation()))
+            X_WF = X_WB.multiply(X_BF)
+            row = got[13 * k:13 * (k + 1)]
+            np.testing.assert_allclose(row[:3], X_WF.translation(), rtol=0, atol=1e-12)
+            np.testing.assert_allclose(pose_to_transform(row[:7]).rotation().matrix(),
+                                       X_WF.rotation().matrix(), rtol=0, atol=1e-12)
+            assert row[3] >= 0.0 and abs(np.linalg.norm(row[3:7]) - 1.0) < 1e-15
+            np.testing.assert_allclose(row[7:], V_WF.get_coeffs(), rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="crank_0"):
+        PlantFrames(plant, [("crank_0", RigidTransform())])
+
+
+def test_compiled_loss_probability_equals_the_model():
+    from sp7_drake.vive import kernel
+
+    speeds = np.r_[0.0, -1.0, 1e-300, 1e300, np.random.default_rng(2).uniform(0.0, 3.0, 2000)]
+    for p in (ViveParams().tracker, ViveParams().controller, ViveParams().hmd,
+              DeviceParams(loss_knee_percent=90.0, loss_exponent_below=0.5,
+                           loss_exponent_above=3.0)):
+        loss = np.array([p.loss_knee_percent, p.loss_knee_speed_m_s, p.loss_exponent_below,
+                         p.loss_exponent_above, vive_model.loss_duration_samples(p)])
+        got = [kernel.loss_start_probability(loss, s) for s in speeds]
+        # bit for bit against one speed at a time (numpy's vectorised pow may round apart)
+        assert got == [float(vive_model.loss_start_probability(p, s)) for s in speeds]
+        np.testing.assert_allclose(got, vive_model.loss_start_probability(p, speeds),
+                                   rtol=1e-14, atol=0)
 
 
 def test_repeatable_system_run():

@@ -46,8 +46,9 @@ from sp7_drake.mechanism.plant import AddSp7Plant, PlantOptions
 from sp7_drake.twin.compensation import MotionCompensation
 from sp7_drake.twin.ghost import ReferenceGhost
 from sp7_drake.twin.rod_visuals import RodVisuals
-from sp7_drake.vive.device import FramePoseSource, ViveDevice, hmd_mount, tracker_mount
+from sp7_drake.vive.device import ViveDevice, hmd_mount, tracker_mount
 from sp7_drake.vive.params import ViveParams
+from sp7_drake.vive.plant_frames import PlantFrames
 
 @dataclasses.dataclass
 class Sp7Twin:
@@ -62,24 +63,21 @@ class Sp7Twin:
 
 
 def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_angles_port):
-    """Vive devices on the platform and the head, and both motion compensations."""
-    def frame(name, body, X_BF):
-        source = builder.AddNamedSystem(name, FramePoseSource(plant, body, X_BF))
-        builder.Connect(plant.get_body_poses_output_port(), source.GetInputPort("body_poses"))
-        builder.Connect(plant.get_body_spatial_velocities_output_port(),
-                        source.GetInputPort("body_spatial_velocities"))
-        return source
-
+    """Vive devices on the platform and the head, and both motion compensations. Returns
+    (the true platform pose port, the devices by name, the compensation)."""
     X_PT, X_SH = tracker_mount(sensors.mounts), hmd_mount(sensors.mounts)
-    platform = frame("true_platform", "platform", RigidTransform())
-    tracker_truth = frame("true_tracker", "platform", X_PT)
-    hmd_truth = frame("true_hmd", "seat", X_SH)
+    truth = builder.AddNamedSystem("true_frames", PlantFrames(
+        plant, [("platform", RigidTransform()), ("platform", X_PT), ("seat", X_SH)]))
+    builder.Connect(plant.get_state_output_port(), truth.GetInputPort("plant_state"))
+    split = builder.AddNamedSystem("true_frames_split", Demultiplexer([7, 6] * 3))
+    builder.Connect(truth.GetOutputPort("frames"), split.get_input_port())
+    platform_pose, hmd_pose = split.get_output_port(0), split.get_output_port(4)
     devices = {}
-    for device_id, (name, params, truth) in enumerate(
-            (("tracker", sensors.tracker, tracker_truth), ("hmd", sensors.hmd, hmd_truth))):
+    for device_id, (name, params, pose, velocity) in enumerate(
+            (("tracker", sensors.tracker, 2, 3), ("hmd", sensors.hmd, 4, 5))):
         device = builder.AddNamedSystem(f"vive_{name}", ViveDevice(params, seed, device_id))
-        builder.Connect(truth.GetOutputPort("pose"), device.GetInputPort("true_pose"))
-        builder.Connect(truth.GetOutputPort("velocity"), device.GetInputPort("true_velocity"))
+        builder.Connect(split.get_output_port(pose), device.GetInputPort("true_pose"))
+        builder.Connect(split.get_output_port(velocity), device.GetInputPort("true_velocity"))
         devices[name] = device
     compensation = builder.AddNamedSystem("motion_compensation", MotionCompensation(
         leg_vectors(geometry), X_PT, 1.0 / sensors.hmd.rate_hz,
@@ -89,9 +87,9 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
     builder.Connect(devices["hmd"].GetOutputPort("measured_pose"),
                     compensation.GetInputPort("hmd_pose"))
     builder.Connect(joint_angles_port, compensation.GetInputPort("joint_angles"))
-    builder.Connect(platform.GetOutputPort("pose"), compensation.GetInputPort("true_reference_pose"))
-    builder.Connect(hmd_truth.GetOutputPort("pose"), compensation.GetInputPort("true_hmd_pose"))
-    return platform, devices, compensation
+    builder.Connect(platform_pose, compensation.GetInputPort("true_reference_pose"))
+    builder.Connect(hmd_pose, compensation.GetInputPort("true_hmd_pose"))
+    return platform_pose, devices, compensation
 
 
 def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
@@ -126,7 +124,7 @@ def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
     builder.Connect(joint_state.get_output_port(), drives.GetInputPort("joint_state"))
     builder.Connect(joint_state.get_output_port(), split.get_input_port())
     builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
-    platform, devices, compensation = _add_sensors(
+    platform_pose, devices, compensation = _add_sensors(
         builder, plant, geometry, sensors or ViveParams(), seed, split.get_output_port(0))
 
     builder.ExportOutput(reference, "platform_reference")
@@ -138,7 +136,7 @@ def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
     builder.ExportOutput(drives.GetOutputPort("actuation"), "actuation")
     builder.ExportOutput(drives.GetOutputPort("drive_state"), "drive_state")
     builder.ExportOutput(plant.get_state_output_port(), "plant_state")
-    builder.ExportOutput(platform.GetOutputPort("pose"), "platform_pose")
+    builder.ExportOutput(platform_pose, "platform_pose")
     for name, device in devices.items():
         builder.ExportOutput(device.GetOutputPort("measured_pose"), f"{name}_pose")
         builder.ExportOutput(device.GetOutputPort("tracking"), f"{name}_tracking")

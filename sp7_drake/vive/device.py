@@ -7,13 +7,14 @@ device frame in W, expressed in W (Drake's SpatialVelocity order).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import LeafSystem
 
+from sp7_drake.vive import kernel
 from sp7_drake.vive import model as vive_model
 from sp7_drake.vive.params import DeviceParams, Mounts
 
@@ -58,7 +59,7 @@ class ViveDevice(LeafSystem):
     """One Vive device, discrete at params.rate_hz (first sample at t = 0).
 
     Inputs: `true_pose` (7) and `true_velocity` (6) of the device frame in W (see the module
-    docstring; FramePoseSource provides both from a MultibodyPlant). Outputs (state output
+    docstring; PlantFrames provides both from a MultibodyPlant's state). Outputs (state output
     ports, so they hold from just after each sample): `measured_pose` (7) and `tracking` (1):
     1 while the output is a fresh sample, 0 while it holds the last valid one (a loss, or
     before the first sample has passed the delay line; then the pose is IDENTITY_POSE).
@@ -72,91 +73,45 @@ class ViveDevice(LeafSystem):
     Rounding to whole periods moves the latency by at most half a period (5 ms at 100 Hz),
     below the ~8 ms latency of the robot that gave the tables' ground truth; the latency is not
     measured in chapter 4 at all.
+
+    An update is one compiled call (kernel.device_update) on the discrete state: [sample
+    count, start of the last loss, the delay line], measured_pose, tracking.
     """
 
     def __init__(self, params: DeviceParams, seed: int, device_id: int):
         super().__init__()
         self._params, self._seed, self._id = params, int(seed), int(device_id)
-        self._field = vive_model.DistortionField(params)
         self._n = vive_model.delay_samples(params)
-        self._loss_length = vive_model.loss_duration_samples(params)
+        self._model = (
+            *vive_model.measurement_arrays(params, vive_model.DistortionField(params)),
+            np.array([kernel.stream_key(self._seed, self._id, stream) for stream in
+                      (vive_model.NOISE_STREAM, vive_model.GROSS_STREAM,
+                       vive_model.GROSS_STREAM + 16, vive_model.LOSS_STREAM)], dtype=np.uint64),
+            np.array([params.loss_knee_percent, params.loss_knee_speed_m_s,
+                      params.loss_exponent_below, params.loss_exponent_above,
+                      vive_model.loss_duration_samples(params)], dtype=float),
+            self._n)
         self._pose_in = self.DeclareVectorInputPort("true_pose", 7)
         self._velocity_in = self.DeclareVectorInputPort("true_velocity", 6)
-        self._line = self.DeclareDiscreteState(np.zeros(8 * (self._n + 1)))
-        self._count = self.DeclareDiscreteState(1)
+        memory = np.zeros(2 + 8 * (self._n + 1))
+        memory[1] = _NO_LOSS
+        self._memory = self.DeclareDiscreteState(memory)
         self._measured = self.DeclareDiscreteState(IDENTITY_POSE.copy())
         self._tracking = self.DeclareDiscreteState(1)
-        self._loss_start = self.DeclareDiscreteState(np.array([float(_NO_LOSS)]))
         self.DeclareStateOutputPort("measured_pose", self._measured)
         self.DeclareStateOutputPort("tracking", self._tracking)
         self.DeclarePeriodicDiscreteUpdateEvent(1.0 / params.rate_hz, 0.0, self._update)
+        kernel.device_update(*self._model, IDENTITY_POSE, 0.0, memory.copy(),
+                             IDENTITY_POSE.copy(), np.zeros(1))  # load the compiled kernel now
 
     @property
     def period_s(self) -> float:
         return 1.0 / self._params.rate_hz
 
     def _update(self, context, discrete_state):
-        line = context.get_discrete_state(self._line).get_value().copy()
-        k = int(context.get_discrete_state(self._count).get_value()[0])
-        entry = np.concatenate([self._pose_in.Eval(context),
-                                [np.linalg.norm(self._velocity_in.Eval(context)[3:6])]])
-        line = np.concatenate([line[8:], entry])  # oldest first; the newest is the last entry
-        discrete_state.set_value(self._line, line)
-        discrete_state.set_value(self._count, [float(k + 1)])
-        out_index = k - self._n  # the sample index leaving the line now
-        if out_index < 0:
-            discrete_state.set_value(self._tracking, [0.0])
-            return
-        speed = float(line[7])
-        start = int(context.get_discrete_state(self._loss_start).get_value()[0])
-        if vive_model.loss_starts(self._params, self._seed, self._id, out_index, speed)[0]:
-            start = out_index
-            discrete_state.set_value(self._loss_start, [float(start)])
-        lost = out_index - start < self._loss_length
-        if lost:
-            discrete_state.set_value(self._tracking, [0.0])
-        else:
-            pose = vive_model.measure_samples(self._params, self._field, self._seed, self._id,
-                                              out_index, line[0:7], speed, np.array([False]),
-                                              np.array([start]))
-            discrete_state.set_value(self._measured, pose[0])
-            discrete_state.set_value(self._tracking, [1.0])
-
-
-def frame_pose_and_velocity(X_WB: RigidTransform, V_WB: SpatialVelocity, X_BF: RigidTransform
-                            ) -> tuple[np.ndarray, np.ndarray]:
-    """Pose (7) and velocity (6, [w, v] in W) of frame F fixed in body B at X_BF."""
-    X_WF = X_WB.multiply(X_BF)
-    p_BoFo_W = X_WB.rotation().multiply(X_BF.translation())
-    return transform_to_pose(X_WF), V_WB.Shift(p_BoFo_W).get_coeffs().copy()
-
-
-class FramePoseSource(LeafSystem):
-    """Pose and velocity of a frame F fixed in a body of a MultibodyPlant.
-
-    Inputs `body_poses` and `body_spatial_velocities`: connect the plant's
-    get_body_poses_output_port() and get_body_spatial_velocities_output_port(). Outputs
-    `pose` (7) and `velocity` (6), as ViveDevice's inputs expect.
-    """
-
-    def __init__(self, plant, body_name: str, X_BF: RigidTransform = RigidTransform()):
-        super().__init__()
-        self._index = int(plant.GetBodyByName(body_name).index())
-        self._X_BF = X_BF
-        self._poses = self.DeclareAbstractInputPort("body_poses",
-                                                    AbstractValue.Make([RigidTransform()]))
-        self._velocities = self.DeclareAbstractInputPort(
-            "body_spatial_velocities", AbstractValue.Make([SpatialVelocity()]))
-        self.DeclareVectorOutputPort("pose", 7, self._calc_pose)
-        self.DeclareVectorOutputPort("velocity", 6, self._calc_velocity)
-
-    def _both(self, context):
-        X_WB = self._poses.Eval(context)[self._index]
-        V_WB = self._velocities.Eval(context)[self._index]
-        return frame_pose_and_velocity(X_WB, V_WB, self._X_BF)
-
-    def _calc_pose(self, context, output):
-        output.SetFromVector(self._both(context)[0])
-
-    def _calc_velocity(self, context, output):
-        output.SetFromVector(self._both(context)[1])
+        v = self._velocity_in.Eval(context)
+        kernel.device_update(*self._model, self._pose_in.Eval(context),
+                             math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]),
+                             discrete_state.get_mutable_value(self._memory),
+                             discrete_state.get_mutable_value(self._measured),
+                             discrete_state.get_mutable_value(self._tracking))

@@ -129,3 +129,53 @@ def measure_many(sigmas, frequencies, phases, field_position, field_rotation, gr
         measure_one(sigmas, frequencies, phases, field_position, field_rotation, gross,
                     noise_key, gross_key, gross_range_key, index[k], true_poses[k], speeds[k],
                     lost[k], loss_start[k], out[k])
+
+
+@njit(cache=True)
+def loss_start_probability(loss, speed):
+    """model.loss_start_probability for one speed [m/s]; loss = (loss_knee_percent,
+    loss_knee_speed_m_s, loss_exponent_below, loss_exponent_above, duration in samples)."""
+    r = (0.0 if speed < 0.0 else speed) / loss[1]
+    share = 0.0
+    if r > 0.0:
+        share = 2.0 * loss[0] * r ** loss[2] / (1.0 + r ** (loss[2] - loss[3]))
+        if math.isnan(share) or share == math.inf:
+            share = 100.0
+    fraction = min(min(share, 100.0) / 100.0, 1.0 - 1e-12)
+    return 1.0 - (1.0 - fraction) ** (1.0 / loss[4])
+
+
+@njit(cache=True)
+def device_update(sigmas, frequencies, phases, field_position, field_rotation, gross, keys,
+                  loss, delay, true_pose, speed, memory, measured, tracking):
+    """One sample of a ViveDevice, in place (see its docstring for the behaviour).
+
+    keys (4, uint64): stream_key of the noise, gross error, gross range and loss streams;
+    loss: as loss_start_probability; delay: the latency in samples n; true_pose (7) and
+    speed [m/s] of the sample taken now. memory: [sample count, start index of the last
+    loss, the delay line of n + 1 entries [pose (7), speed], oldest first]; measured (7),
+    tracking (1): the outputs (a lost sample leaves measured as it was)."""
+    k = int(memory[0])
+    line = memory[2:]
+    size = line.shape[0]
+    for i in range(size - 8):
+        line[i] = line[i + 8]
+    line[size - 8:size - 1] = true_pose
+    line[size - 1] = speed
+    memory[0] = k + 1
+    index = k - delay  # the sample leaving the line now
+    if index < 0:
+        tracking[0] = 0.0
+        return
+    u = np.empty(1)
+    _uniforms(keys[3], index, 1, u)
+    start = int(memory[1])
+    if u[0] < loss_start_probability(loss, line[7]):
+        start = index
+        memory[1] = start
+    if index - start < loss[4]:
+        tracking[0] = 0.0
+        return
+    measure_one(sigmas, frequencies, phases, field_position, field_rotation, gross, keys[0],
+                keys[1], keys[2], index, line[0:7], line[7], False, start, measured)
+    tracking[0] = 1.0

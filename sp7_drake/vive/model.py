@@ -155,20 +155,19 @@ def measure_samples(params: DeviceParams, field: DistortionField, seed: int, dev
         np.array(np.broadcast_to(np.atleast_1d(np.asarray(v, dtype=t)), (k,)))
         for v, t in ((index, np.int64), (speeds, float), (lost, bool), (loss_start, np.int64)))
     out = np.empty((k, 7))
-    kernel.measure_many(
-        _sigma_coefficients(params), field._frequencies, field._phases, field._position,
-        field._rotation, _gross_ranges(params), int(seed), int(device_id),
-        index, true_poses, speeds, lost, loss_start, out)
+    kernel.measure_many(*measurement_arrays(params, field), int(seed), int(device_id),
+                        index, true_poses, speeds, lost, loss_start, out)
     return out
 
 
-def _sigma_coefficients(params: DeviceParams) -> np.ndarray:
-    return np.array([params.position_sigma_mm, params.position_gain_mm_per_m_s,
-                     params.orientation_sigma_deg, params.orientation_gain_deg_per_m_s])
-
-
-def _gross_ranges(params: DeviceParams) -> np.ndarray:
-    return np.array([*params.gross_error_m, *np.radians(params.gross_error_deg)])
+def measurement_arrays(params: DeviceParams, field: DistortionField) -> tuple:
+    """The device's model as the compiled kernel's first arguments: (sigmas, field
+    frequencies, phases, position and rotation scales, gross-error ranges), see
+    sp7_drake.vive.kernel.measure_one."""
+    sigmas = np.array([params.position_sigma_mm, params.position_gain_mm_per_m_s,
+                       params.orientation_sigma_deg, params.orientation_gain_deg_per_m_s])
+    gross = np.array([*params.gross_error_m, *np.radians(params.gross_error_deg)])
+    return (sigmas, field._frequencies, field._phases, field._position, field._rotation, gross)
 
 
 def loss_windows(params: DeviceParams, seed: int, device_id: int, index: np.ndarray,
