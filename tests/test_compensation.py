@@ -106,3 +106,73 @@ def test_system_outputs_and_warm_start():
     assert np.allclose(guess, [*POSES[2][:5], 0.0], atol=1e-10)
     with pytest.raises(ValueError, match="reference"):
         MotionCompensation(LEGS, X_PT, 0.01, reference="head")
+
+
+def _random_pose(rng) -> np.ndarray:
+    q = rng.normal(size=4)
+    return np.r_[rng.uniform(-1.0, 1.0, 3), q / np.linalg.norm(q) * rng.uniform(0.5, 2.0)]
+
+
+def test_compiled_pose_maths_equal_drakes_transforms():
+    """The compiled functions against RigidTransform algebra (the equations of the module
+    docstring written with pydrake), on random poses of any quaternion norm."""
+    from sp7_drake.vive.device import pose_to_transform
+
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        tracker, hmd, reference = (_random_pose(rng) for _ in range(3))
+        X_CT = RigidTransform(RollPitchYaw(rng.normal(size=3)), rng.normal(size=3))
+        expected = transform_to_pose(pose_to_transform(tracker).multiply(
+            X_CT.inverse()).InvertAndCompose(pose_to_transform(hmd)))
+        np.testing.assert_allclose(compensate_tracker(tracker, hmd, X_CT), expected,
+                                   rtol=0, atol=1e-12)
+        expected = transform_to_pose(pose_to_transform(reference).InvertAndCompose(
+            pose_to_transform(hmd)))
+        np.testing.assert_allclose(relative_pose(reference, hmd), expected, rtol=0, atol=1e-12)
+        a, b = pose_to_transform(tracker), pose_to_transform(hmd)
+        r = a.rotation().InvertAndCompose(b.rotation()).matrix()
+        angle = np.arccos(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0))
+        np.testing.assert_allclose(view_error(tracker, hmd), (
+            np.linalg.norm(a.translation() - b.translation()), angle), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("reference", ["platform", "seat"])
+def test_compiled_fk_compensation_equals_drakes_transforms(reference):
+    from pydrake.math import RollPitchYaw as Rpy
+    from sp7_drake.mechanism.kinematics import hexapod_fk
+    from sp7_drake.vive.device import pose_to_transform
+
+    rng = np.random.default_rng(12)
+    for task_pose in POSES:
+        _, _, X_WH, joints = scene(task_pose)
+        joints = joints + rng.normal(0.0, 0.01, 7)
+        hmd = transform_to_pose(X_WH)
+        got, pose, converged = compensate_fk(LEGS, joints, hmd, HOME, reference)
+        fk, _, ok = hexapod_fk(LEGS, joints[:6].copy(), HOME.copy())
+        X_WC = RigidTransform(Rpy(*fk[3:6]), fk[:3])
+        if reference == "seat":
+            X_WC = X_WC.multiply(seat_in_platform(LEGS, joints[6]))
+        assert converged == ok and np.array_equal(pose, fk)
+        np.testing.assert_allclose(got, transform_to_pose(X_WC.InvertAndCompose(
+            pose_to_transform(hmd))), rtol=0, atol=1e-12)
+
+
+def test_one_system_step_equals_the_functions():
+    rng = np.random.default_rng(13)
+    system = MotionCompensation(LEGS, X_PT, period_s=0.01,
+                                home_height_m=GEOMETRY.home_height_m)
+    context = system.CreateDefaultContext()
+    X_WP, X_WT, X_WH, joints = scene(POSES[1])
+    inputs = {"tracker_pose": _random_pose(rng), "hmd_pose": _random_pose(rng),
+              "joint_angles": joints + rng.normal(0.0, 0.01, 7),
+              "true_reference_pose": _random_pose(rng), "true_hmd_pose": _random_pose(rng)}
+    for name, value in inputs.items():
+        system.GetInputPort(name).FixValue(context, value)
+    updated = system.EvalUniquePeriodicDiscreteUpdate(context)
+    a = compensate_tracker(inputs["tracker_pose"], inputs["hmd_pose"], X_PT)
+    b, pose, converged = compensate_fk(LEGS, inputs["joint_angles"], inputs["hmd_pose"], HOME)
+    truth = relative_pose(inputs["true_reference_pose"], inputs["true_hmd_pose"])
+    assert converged
+    expected = [pose, a, b, [*view_error(a, truth), *view_error(b, truth)], [1.0]]
+    for group, values in enumerate(expected):
+        np.testing.assert_array_equal(updated.get_vector(group).get_value(), values)

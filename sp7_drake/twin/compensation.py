@@ -18,28 +18,36 @@ X_CH_true = X_WC_true^-1 X_WH_true. Pose vectors (7) are [x, y, z, qw, qx, qy, q
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from numba import njit
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from sp7_drake.mechanism.geometry import LegVectors
 from sp7_drake.mechanism.kinematics import hexapod_fk
-from sp7_drake.vive.device import IDENTITY_POSE, pose_to_transform, transform_to_pose
+from sp7_drake.vive.device import IDENTITY_POSE, transform_to_pose
+from sp7_drake.vive.pose_kernels import (compose, invert_compose, normalized,
+                                         rotation_angle_between, rpy_quaternion)
 
 REFERENCES = ("platform", "seat")
 
 
 def relative_pose(reference_pose: np.ndarray, hmd_pose: np.ndarray) -> np.ndarray:
     """X_CH (7) from X_WC (7) and X_WH (7)."""
-    return transform_to_pose(pose_to_transform(reference_pose).InvertAndCompose(
-        pose_to_transform(hmd_pose)))
+    out = np.empty(7)
+    invert_compose(normalized(_vector(reference_pose)), _vector(hmd_pose), out)
+    return out
 
 
 def compensate_tracker(tracker_pose: np.ndarray, hmd_pose: np.ndarray, X_CT: RigidTransform
                        ) -> np.ndarray:
     """(a): X_CH (7) from the measured tracker X_WT (7) and HMD X_WH (7) poses."""
-    X_WC = pose_to_transform(tracker_pose).multiply(X_CT.inverse())
-    return transform_to_pose(X_WC.InvertAndCompose(pose_to_transform(hmd_pose)))
+    out = np.empty(7)
+    _tracker_estimate(_vector(tracker_pose), _vector(hmd_pose),
+                      transform_to_pose(X_CT.inverse()), out)
+    return out
 
 
 def seat_in_platform(legs: LegVectors, seat_angle: float) -> RigidTransform:
@@ -48,32 +56,70 @@ def seat_in_platform(legs: LegVectors, seat_angle: float) -> RigidTransform:
                           np.array([0.0, 0.0, legs.seat_height]))
 
 
-def fk_reference(legs: LegVectors, joints: np.ndarray, guess: np.ndarray,
-                 reference: str = "platform") -> tuple[RigidTransform, np.ndarray, bool]:
-    """(X_WC, hexapod pose (6) to warm-start the next call, converged) from joints (7:
-    crank_0..5, seat_yaw [rad]) and the previous hexapod pose guess (6)."""
-    pose, _, converged = hexapod_fk(legs, np.ascontiguousarray(joints[:6], dtype=float),
-                                    np.ascontiguousarray(guess, dtype=float))
-    X_WP = RigidTransform(RollPitchYaw(pose[3], pose[4], pose[5]), pose[:3])
-    if reference == "seat":
-        X_WP = X_WP.multiply(seat_in_platform(legs, float(joints[6])))
-    return X_WP, pose, bool(converged)
-
-
 def compensate_fk(legs: LegVectors, joints: np.ndarray, hmd_pose: np.ndarray, guess: np.ndarray,
                   reference: str = "platform") -> tuple[np.ndarray, np.ndarray, bool]:
-    """(b): (X_CH (7), hexapod pose (6) for the next warm start, converged)."""
-    X_WC, pose, converged = fk_reference(legs, joints, guess, reference)
-    return transform_to_pose(X_WC.InvertAndCompose(pose_to_transform(hmd_pose))), pose, converged
+    """(b): (X_CH (7), hexapod pose (6) for the next warm start, converged) from joints (7:
+    crank_0..5, seat_yaw [rad]) and the previous hexapod pose guess (6)."""
+    out = np.empty(7)
+    pose, converged = _fk_estimate(legs, _vector(joints), _vector(hmd_pose), _vector(guess),
+                                   reference == "seat", out)
+    return out, pose, bool(converged)
 
 
 def view_error(estimate: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
     """(position error [m], orientation error angle [rad]) between two poses (7)."""
-    a, b = pose_to_transform(estimate), pose_to_transform(truth)
-    position = float(np.linalg.norm(a.translation() - b.translation()))
-    r = a.rotation().InvertAndCompose(b.rotation()).matrix()
-    angle = float(np.arccos(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0)))
-    return position, angle
+    return _view_error(_vector(estimate), _vector(truth))
+
+
+def _vector(x) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=float)
+
+
+@njit(cache=True)
+def _tracker_estimate(tracker_pose, hmd_pose, X_TC, out) -> None:
+    X_WC = np.empty(7)
+    compose(normalized(tracker_pose), X_TC, X_WC)
+    invert_compose(X_WC, hmd_pose, out)
+
+
+@njit(cache=True)
+def _fk_estimate(legs, joints, hmd_pose, guess, seat_reference, out):
+    pose, _, converged = hexapod_fk(legs, joints[:6].copy(), guess)
+    X_WC = np.empty(7)
+    X_WC[:3] = pose[:3]
+    X_WC[3], X_WC[4], X_WC[5], X_WC[6] = rpy_quaternion(pose[3], pose[4], pose[5])
+    if seat_reference:
+        half = 0.5 * joints[6]
+        X_PS = np.array([0.0, 0.0, legs.seat_height, math.cos(half), 0.0, 0.0, math.sin(half)])
+        X_WP = X_WC.copy()
+        compose(X_WP, X_PS, X_WC)
+    invert_compose(X_WC, hmd_pose, out)
+    return pose, converged
+
+
+@njit(cache=True)
+def _view_error(estimate, truth):
+    d0, d1, d2 = estimate[0] - truth[0], estimate[1] - truth[1], estimate[2] - truth[2]
+    return math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), rotation_angle_between(estimate, truth)
+
+
+@njit(cache=True)
+def compensation_update(legs, X_TC, seat_reference, tracker_pose, hmd_pose, joints,
+                        true_reference_pose, true_hmd_pose, guess, a, b, error,
+                        converged) -> None:
+    """One MotionCompensation update in place: guess (6), a (7), b (7), error (4) and
+    converged (1) hold the state before the update and receive the state after it."""
+    _tracker_estimate(tracker_pose, hmd_pose, X_TC, a)
+    estimate = np.empty(7)
+    pose, ok = _fk_estimate(legs, joints, hmd_pose, guess, seat_reference, estimate)
+    if ok:
+        guess[:] = pose
+        b[:] = estimate
+    truth = np.empty(7)
+    invert_compose(normalized(true_reference_pose), true_hmd_pose, truth)
+    error[0], error[1] = _view_error(a, truth)
+    error[2], error[3] = _view_error(b, truth)
+    converged[0] = 1.0 if ok else 0.0
 
 
 class MotionCompensation(LeafSystem):
@@ -115,20 +161,17 @@ class MotionCompensation(LeafSystem):
         self.DeclareStateOutputPort("view_error", self._error)
         self.DeclareStateOutputPort("fk_converged", self._converged)
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
-        hexapod_fk(legs, np.zeros(6), guess)  # load the compiled kernel while building
+        self._X_TC = transform_to_pose(X_CT.inverse())
+        compensation_update(legs, self._X_TC, reference == "seat", IDENTITY_POSE, IDENTITY_POSE,
+                            np.zeros(7), IDENTITY_POSE, IDENTITY_POSE, guess.copy(),
+                            np.empty(7), np.empty(7), np.empty(4),
+                            np.empty(1))  # load the compiled kernel while building
 
     def _update(self, context, discrete_state):
-        hmd = self._hmd.Eval(context)
-        a = compensate_tracker(self._tracker.Eval(context), hmd, self._X_CT)
-        guess = context.get_discrete_state(self._guess).get_value()
-        b, pose, converged = compensate_fk(self._legs, self._joints.Eval(context), hmd, guess,
-                                           self._reference)
-        if converged:
-            discrete_state.set_value(self._guess, pose)
-            discrete_state.set_value(self._b, b)
-        else:
-            b = context.get_discrete_state(self._b).get_value()
-        truth = relative_pose(self._true_ref.Eval(context), self._true_hmd.Eval(context))
-        discrete_state.set_value(self._a, a)
-        discrete_state.set_value(self._error, [*view_error(a, truth), *view_error(b, truth)])
-        discrete_state.set_value(self._converged, [1.0 if converged else 0.0])
+        compensation_update(
+            self._legs, self._X_TC, self._reference == "seat", self._tracker.Eval(context),
+            self._hmd.Eval(context), self._joints.Eval(context), self._true_ref.Eval(context),
+            self._true_hmd.Eval(context), discrete_state.get_mutable_value(self._guess),
+            discrete_state.get_mutable_value(self._a), discrete_state.get_mutable_value(self._b),
+            discrete_state.get_mutable_value(self._error),
+            discrete_state.get_mutable_value(self._converged))
