@@ -57,10 +57,13 @@ def sp7_process(*args):
         if process.poll() is None:
             process.send_signal(signal.SIGINT)
         try:
-            process.communicate(timeout=60)
+            _, err = process.communicate(timeout=60)
         except subprocess.TimeoutExpired:
             process.kill()
-            process.communicate()
+            _, err = process.communicate()
+        if process.returncode not in (0, None) and err:
+            print(f"sp7 {' '.join(map(str, args))} ended with {process.returncode}:\n{err}",
+                  file=sys.stderr)
 
 
 def stop(process, timeout: float = 60.0, signal_it: bool = True) -> tuple[int, str]:

@@ -87,6 +87,11 @@ def test_q16_refuses_what_does_not_fit():
         to_q16([np.nan])
     with pytest.raises(FrameError, match="does not fit"):
         to_q16([32768.0])
+    with pytest.raises(FrameError, match="does not fit"):
+        to_q16([-32768.0 - 1 / 65536])
+    # the whole int32 range round-trips (a MOTION_DATA echo of any target does)
+    extremes = np.array([-2**31, 2**31 - 1], dtype=np.int64)
+    assert np.array_equal(to_q16(from_q16(extremes)), extremes)
     assert to_q16([-32767.99])[0] == -2147482992  # -2147482992.64 toward zero
 
 

@@ -146,6 +146,7 @@ class CueManager:
         self._attitude: np.ndarray | None = None
         self._last_plugin_t: float | None = None
         self.counts = {"plugin_datagrams": 0, "plugin_invalid": 0, "plugin_stale": 0,
+                       "plugin_ignored": 0,
                        "control_words": 0, "control_invalid": 0, "controller_datagrams": 0,
                        "motion_data": 0, "controller_invalid": 0, "connect_sent": 0,
                        "alive_sent": 0, "targets_sent": 0, "reset_sent": 0,
@@ -290,6 +291,7 @@ class CueManager:
             self.event("rejected", str(e), source)
             return
         if not self.started:
+            self.counts["plugin_ignored"] += 1   # as the lab's manager: not started
             return
         if self.options.attitude == "plugin" or self._attitude is None:
             self._attitude = attitude_rotation(*sample.attitude_deg)

@@ -87,13 +87,14 @@ class FrameError(ValueError):
 
 def to_q16(values) -> np.ndarray:
     """Q16.16 int32 of values [m, rad, m/s, rad/s]: value * 65536 truncated toward zero.
-    FrameError if a value is not finite or does not fit (|value| >= 32768)."""
+    FrameError if a value is not finite or does not fit int32 (value < -32768 or
+    value >= 32768)."""
     v = np.asarray(values, dtype=float)
     if not np.all(np.isfinite(v)):
         raise FrameError("a value to encode is not finite")
     scaled = np.trunc(v * Q16)
-    if np.any(np.abs(scaled) >= 2**31):
-        raise FrameError("a value to encode does not fit Q16.16 (|value| >= 32768)")
+    if np.any(scaled < -2**31) or np.any(scaled > 2**31 - 1):
+        raise FrameError("a value to encode does not fit Q16.16 (-32768 <= value < 32768)")
     return scaled.astype(np.int32)
 
 

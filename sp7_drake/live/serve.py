@@ -27,8 +27,8 @@ from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
 from sp7_drake.live.protocol import (Command, ControllerState, FrameError, MotionData,
                                      MotionState, ZERO_POSE, decode_frame, encode_frame,
                                      from_q16)
-from sp7_drake.live.session import (WATCHDOG_S, ControllerSession, Home, JointTarget, Reply,
-                                    SessionLimits, Target)
+from sp7_drake.live.session import (WATCHDOG_S, ControllerSession, Event, Home, JointTarget,
+                                    Reply, SessionLimits, Target)
 from sp7_drake.live.udp import bound_socket, drain, send
 from sp7_drake.mca.params import envelope_si
 from sp7_drake.mca.summary import POSE_AXES
@@ -40,6 +40,8 @@ MOTION_PERIOD_S = 0.0125
 """MOTION_DATA period of the real controller [s] (80 Hz, docs/sp7_protocol.md section 6)."""
 HOME_TOLERANCE = 1e-5
 """Distance [m, rad] per axis within which the platform target counts as at the zero pose."""
+DATAGRAMS_PER_PASS = 64
+"""Datagrams handled between two looks at the clock (the rest wait in the socket)."""
 NEW_TARGET_S = 0.1
 """How long after a target MOTION_DATA reports NEW_EE_TARGET / NEW_JOINT_TARGET [s]."""
 
@@ -67,6 +69,8 @@ class TwinServer:
         self.session = ControllerSession(
             SessionLimits(tuple(lower), tuple(upper), tuple(speed)), options.watchdog_s)
         self._legs = leg_vectors(parts.geometry)
+        # Compile the forward kinematics now, not at the first JOINT_TARGETS of a session.
+        forward_kinematics(self._legs, np.zeros((1, 7)), np.array(ZERO_POSE))
         self._box = box_arrays(parts.mca)   # the prescribed box, judged on the true pose
         self.sock = bound_socket(options.bind, "--bind")
         self.out = out
@@ -90,6 +94,7 @@ class TwinServer:
         self._last_target_kind: Command | None = None
         self._last_target_t = -math.inf
         self._homing = False
+        self._goal = np.array(ZERO_POSE)
         self._previous_fk: tuple[np.ndarray, float] | None = None
         self._max_beyond = np.full(6, -np.inf)
         self.started_monotonic = None
@@ -116,7 +121,7 @@ class TwinServer:
 
     def _joint_target(self, action: JointTarget, data, source, now) -> None:
         poses, converged, _ = forward_kinematics(
-            self._legs, np.array(action.positions)[None, :], self.twin.status().platform_target)
+            self._legs, np.array(action.positions)[None, :], self._goal)
         if not converged[0] or not np.all(np.isfinite(poses[0])):
             self.session.reject(now, "joint targets without a forward-kinematics solution",
                                 source)
@@ -132,6 +137,7 @@ class TwinServer:
     def _execute(self, pose, twist, now) -> None:
         self.counts["targets"] += 1
         self._homing = False
+        self._goal = np.array(pose, dtype=float)
         self.twin.set_goal(pose, twist, now)
 
     def _note_target(self, data, kind, now) -> None:
@@ -142,6 +148,7 @@ class TwinServer:
     def _go_home(self, now) -> None:
         self._homing = True
         self._previous_fk = None
+        self._goal = np.array(ZERO_POSE)
         self.twin.set_goal(ZERO_POSE, np.zeros(6), now)
 
     def _log_target(self, data, source, now, actions, first_event) -> None:
@@ -215,7 +222,8 @@ class TwinServer:
                 wait = next_sim - now
                 if wait > 0:
                     select.select([self.sock], [], [], wait)
-                for data, source in drain(self.sock):
+                # A bounded share per pass, so a flood cannot starve the twin.
+                for data, source in drain(self.sock, DATAGRAMS_PER_PASS):
                     self.handle(data, source, self.clock() - start)
                 now = self.clock() - start
                 for action in self.session.tick(now):
@@ -239,9 +247,14 @@ class TwinServer:
                     next_log += log_period
                 if self.session.client is not None and done >= next_motion:
                     status = status or self.twin.status()
-                    if send(self.sock, self.motion_data(status, int(done * 1000)),
-                            self.session.client):
-                        self.counts["motion_data_sent"] += 1
+                    try:
+                        frame = self.motion_data(status, int(done * 1000))
+                    except FrameError as e:   # never expected: the values are the twin's
+                        self.session.events.append(Event(done, "not_sent",
+                                                         f"MOTION_DATA: {e}"))
+                    else:
+                        if send(self.sock, frame, self.session.client):
+                            self.counts["motion_data_sent"] += 1
                     next_motion = max(next_motion + MOTION_PERIOD_S, done)
                 next_sim += period
         finally:

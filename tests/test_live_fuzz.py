@@ -1,0 +1,277 @@
+"""Random and mutated datagrams at both live listeners (10^5 in all, bounded in time): no
+crash, every datagram counted as accepted or rejected with a reason, the server still
+answers a CONNECT within 100 ms afterwards, no pose outside the box."""
+
+import csv
+import socket
+import struct
+import time
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from live_processes import LOOPBACK, free_ports, sp7_process, stop, summary, udp_socket
+from sp7_drake.live.plugin import CONTROL_WORDS, PLUGIN_FLOATS
+from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, ReplyCode,
+                                     decode_frame, encode_frame)
+from sp7_drake.mca.params import box_si
+from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.twin.pipeline import load_pipeline_parts
+
+BATCHES = 100          # x BATCH datagrams = 10^5 per listener
+BATCH = 1000
+TEMPLATES = 20         # hypothesis draws these per batch; expand() mutates them to BATCH
+BURST = 100            # sent back to back, then a probe waits for the listener to catch up
+PARTS = load_pipeline_parts()
+BOX = box_si(PARTS.mca.workspace)
+LOWER = np.array([BOX[a][0] for a in POSE_AXES])
+UPPER = np.array([BOX[a][1] for a in POSE_AXES])
+
+
+def _mutated(valid: st.SearchStrategy) -> st.SearchStrategy:
+    """valid datagrams, and the same with a byte flipped, cut short or extended."""
+    def mutate(data, how, at, value):
+        at = at % max(len(data), 1)
+        if how == 0:
+            return data
+        if how == 1:
+            return data[:at] + bytes([value]) + data[at + 1:]
+        if how == 2:
+            return data[:at]
+        return data + bytes([value]) * (at % 8 + 1)
+    return st.builds(mutate, valid, st.integers(0, 3), st.integers(0, 400), st.integers(0, 255))
+
+
+def expand(templates: list[bytes], seed: int, count: int) -> list[bytes]:
+    """count datagrams from the drawn templates: each as drawn, or with random bytes
+    changed, cut short, extended, or replaced by random bytes (seeded: reproducible)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(count):
+        data = bytearray(templates[i % len(templates)])
+        how = rng.integers(0, 5)
+        if how == 1 and data:
+            for at in rng.integers(0, len(data), size=rng.integers(1, 4)):
+                data[at] = int(rng.integers(0, 256))
+        elif how == 2:
+            data = data[:rng.integers(0, len(data) + 1)]
+        elif how == 3:
+            data += rng.integers(0, 256, size=rng.integers(1, 9), dtype=np.uint8).tobytes()
+        elif how == 4:
+            data = bytearray(rng.integers(0, 256, size=rng.integers(0, 300),
+                                          dtype=np.uint8).tobytes())
+        out.append(bytes(data))
+    return out
+
+
+FRAMES = st.builds(
+    lambda packet_id, command, payload: encode_frame(packet_id, command, payload),
+    st.integers(0, 2**32 - 1), st.sampled_from(list(Command)), st.binary(max_size=180))
+TARGETS = st.builds(
+    lambda packet_id, values: encode_frame(packet_id, Command.EE_TARGETS,
+                                           struct.pack("<12i", *values)),
+    st.integers(0, 2**32 - 1), st.lists(st.integers(-2**31, 2**31 - 1), min_size=12,
+                                        max_size=12))
+CONTROLLER_DATAGRAMS = st.one_of(st.binary(max_size=300), _mutated(FRAMES), _mutated(TARGETS))
+
+PLUGIN_VALUES = st.lists(st.floats(width=32), min_size=PLUGIN_FLOATS, max_size=PLUGIN_FLOATS)
+PLAUSIBLE = st.builds(   # plausible motion, at a time that may go backwards
+    lambda t, a, r: struct.pack(f"<{PLUGIN_FLOATS}f", t, *a, 0, 0, 0, *r, *[0.0] * 9),
+    st.floats(0, 1e4, width=32), st.lists(st.floats(-50, 50, width=32), min_size=3, max_size=3),
+    st.lists(st.floats(-200, 200, width=32), min_size=3, max_size=3))
+PLUGIN_DATAGRAMS = st.one_of(
+    st.binary(max_size=120),
+    _mutated(st.builds(lambda v: struct.pack(f"<{PLUGIN_FLOATS}f", *v), PLUGIN_VALUES)),
+    _mutated(PLAUSIBLE))
+WORDS = [w.encode() for w in CONTROL_WORDS if w != "QUIT"]
+CONTROL_DATAGRAMS = st.one_of(st.binary(max_size=12),
+                              st.builds(lambda w, tail: w + tail, st.sampled_from(WORDS),
+                                        st.binary(max_size=4)))
+
+
+_PLUGIN_CLOCK = [0.0]
+
+
+def stamped(datagrams: list[bytes], seed: int, share: float = 0.7) -> list[bytes]:
+    """share of the datagrams of the plugin's size get the next time of a 60 Hz clock, so
+    that sessions run and the resampler sees a stream (disturbed by the others)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for data in datagrams:
+        if len(data) == 4 * PLUGIN_FLOATS and rng.random() < share:
+            _PLUGIN_CLOCK[0] += 1.0 / 60.0
+            data = struct.pack("<f", _PLUGIN_CLOCK[0]) + data[4:]
+        out.append(data)
+    return out
+
+
+def _probe_connect(probe, port, sent, timeout=60.0) -> float:
+    """Seconds until the server answers a CONNECT from probe (any code); a probe that got
+    connected disconnects again, leaving the session to the fuzzers."""
+    start = time.monotonic()
+    probe.sendto(encode_frame(7, Command.CONNECT), (LOOPBACK, port))
+    sent["probe"] += 1
+    probe.settimeout(timeout)
+    while True:
+        data, _ = probe.recvfrom(256)
+        frame = decode_frame(data)
+        if frame.command == Command.CMD_REPLY and frame.packet_id == 7:
+            latency = time.monotonic() - start
+            if CommandReply.from_payload(frame.payload).code == ReplyCode.OK:
+                probe.sendto(encode_frame(8, Command.DISCONNECT), (LOOPBACK, port))
+                sent["probe"] += 1
+            return latency
+
+
+def _rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_the_controller_twin_survives_random_datagrams(tmp_path):
+    (port,) = free_ports(1)
+    out = tmp_path / "server"
+    sent = {"fuzz": 0, "probe": 0, "startup": 0}
+    with sp7_process("serve-twin", "--bind", f"{LOOPBACK}:{port}", "--duration", "600",
+                     "--out", out) as server, \
+            udp_socket() as probe, udp_socket() as fuzzer, udp_socket() as other:
+        for _ in range(3000):   # until the server is up (it starts in a few seconds)
+            try:
+                _probe_connect(probe, port, sent, timeout=0.1)
+                break
+            except socket.timeout:
+                continue
+        else:
+            raise TimeoutError("serve-twin did not answer within 300 s")
+        sent["startup"], sent["probe"] = sent["probe"], 0
+        sources = (fuzzer, other)
+
+        @settings(max_examples=BATCHES, deadline=None, derandomize=True, database=None,
+                  suppress_health_check=list(HealthCheck))
+        @given(st.lists(CONTROLLER_DATAGRAMS, min_size=TEMPLATES, max_size=TEMPLATES),
+               st.integers(0, 2**32 - 1))
+        def batch(templates, seed):
+            datagrams = expand(templates, seed, BATCH)
+            for i in range(0, len(datagrams), BURST):
+                # The fuzzer connects first, so its targets reach the twin (until a
+                # mutated DISCONNECT or the other source's CONNECT changes that).
+                fuzzer.sendto(encode_frame(0, Command.CONNECT), (LOOPBACK, port))
+                sent["fuzz"] += 1
+                for j, data in enumerate(datagrams[i:i + BURST]):
+                    sources[j % 2].sendto(data, (LOOPBACK, port))
+                    sent["fuzz"] += 1
+                _probe_connect(probe, port, sent)
+
+        batch()
+        assert sent["fuzz"] == BATCHES * (BATCH + BATCH // BURST)
+        assert _probe_connect(probe, port, sent) < 0.1
+        code, err = stop(server)
+    assert code == 0, err
+    s = summary(out)
+    # Every datagram counted, each either accepted or rejected with a logged reason (of the
+    # probes sent while the server was starting, the answered one and perhaps some before).
+    assert 2 <= s["datagrams"] - sent["fuzz"] - sent["probe"] <= sent["startup"]
+    assert s["session"]["accepted"] + s["session"]["rejected"] == s["datagrams"]
+    events = _rows(out / "events.csv")
+    rejected = [e for e in events if e["kind"] == "rejected"]
+    assert len(rejected) == s["session"]["rejected"] and all(e["detail"] for e in rejected)
+    assert s["targets_executed"] > 1000
+    assert s["true_pose_inside_box"]
+    platform = np.loadtxt(out / "platform.csv", delimiter=",", skiprows=1)
+    assert np.all(platform[:, 1:] >= LOWER) and np.all(platform[:, 1:] <= UPPER)
+
+
+def test_the_cueing_manager_survives_random_datagrams(tmp_path):
+    listen, control, controller = free_ports(3)
+    out = tmp_path / "cue"
+    counts = {"plugin": 0, "control": 0, "stat": 0, "startup": 0}
+    with udp_socket() as fake_controller:
+        fake_controller.settimeout(0.0)
+        targets = []
+
+        def serve_controller():
+            """Answer every CONNECT as the controller would; keep the targets."""
+            while True:
+                try:
+                    data, source = fake_controller.recvfrom(256)
+                except (BlockingIOError, socket.timeout):
+                    return
+                frame = decode_frame(data)
+                if frame.command == Command.CONNECT:
+                    fake_controller.sendto(encode_frame(frame.packet_id, Command.CMD_REPLY,
+                                           CommandReply(Command.CONNECT, ReplyCode.OK)
+                                           .payload()), source)
+                elif frame.command == Command.EE_TARGETS:
+                    targets.append(EeTargets.from_payload(frame.payload).positions)
+
+        with sp7_process("cue", "--listen", f"{LOOPBACK}:{listen}", "--control",
+                         f"{LOOPBACK}:{control}", "--controller",
+                         f"{LOOPBACK}:{fake_controller.getsockname()[1]}", "--grace", "5",
+                         "--duration", "600", "--out", out) as cue, \
+                udp_socket() as operator, udp_socket() as plugin, udp_socket() as words:
+
+            def stat(timeout=10.0) -> float:
+                start = time.monotonic()
+                operator.sendto(b"STAT", (LOOPBACK, control))
+                counts["stat"] += 1
+                operator.settimeout(timeout)
+                while not operator.recvfrom(256)[0].startswith(b"msgReceived"):
+                    pass
+                return time.monotonic() - start
+
+            for _ in range(3000):   # until the manager is up
+                serve_controller()
+                try:
+                    stat(0.1)
+                    break
+                except socket.timeout:
+                    continue
+            else:
+                raise TimeoutError("sp7 cue did not answer within 300 s")
+            counts["startup"], counts["stat"] = counts["stat"], 0
+
+            @settings(max_examples=BATCHES, deadline=None, derandomize=True, database=None,
+                      suppress_health_check=list(HealthCheck))
+            @given(st.lists(PLUGIN_DATAGRAMS, min_size=TEMPLATES, max_size=TEMPLATES),
+                   st.lists(PLAUSIBLE, min_size=10, max_size=10), st.integers(0, 2**32 - 1),
+                   st.lists(CONTROL_DATAGRAMS, min_size=5, max_size=5))
+            def batch(templates, plausible, seed, control_words):
+                # Half a valid stream, half fuzz, interleaved at random.
+                stream = [plausible[i % len(plausible)] for i in range(BATCH // 2)]
+                datagrams = expand(templates, seed, BATCH // 2) + stream
+                order = np.random.default_rng(seed).permutation(len(datagrams))
+                datagrams = stamped([datagrams[i] for i in order], seed)
+                for i in range(0, len(datagrams), BURST):
+                    for data in datagrams[i:i + BURST]:
+                        plugin.sendto(data, (LOOPBACK, listen))
+                        counts["plugin"] += 1
+                    serve_controller()
+                    stat()
+                for word in control_words:
+                    words.sendto(word, (LOOPBACK, control))
+                    counts["control"] += 1
+                serve_controller()
+
+            batch()
+            assert counts["plugin"] == BATCHES * BATCH
+            assert stat() < 0.1
+            operator.sendto(b"QUIT", (LOOPBACK, control))
+            code, err = stop(cue, signal_it=False)
+            serve_controller()
+    assert code == 0, err
+    s = summary(out)["counts"]
+    assert s["plugin_datagrams"] == counts["plugin"]
+    # the control words, the STATs, QUIT, and of the STATs sent while the manager was
+    # starting, the answered one and perhaps some before
+    assert 1 <= s["control_words"] - counts["control"] - counts["stat"] - 1 <= \
+        counts["startup"]
+    resampled = summary(out)["resampler"]["accepted"]
+    assert s["plugin_invalid"] + s["plugin_stale"] + s["plugin_ignored"] + resampled == \
+        s["plugin_datagrams"]
+    events = _rows(out / "events.csv")
+    assert sum(e["kind"] == "rejected" for e in events) == \
+        s["plugin_invalid"] + s["control_invalid"] + s["controller_invalid"]
+    assert resampled > 500 and s["sessions"] >= 5 and len(targets) > 100
+    poses = np.array(targets)
+    assert np.all(poses >= LOWER) and np.all(poses <= UPPER)
