@@ -1,0 +1,111 @@
+"""A valid plugin stream lost, duplicated, reordered and jittered on its way to the cueing
+manager: what it sends stays smooth and inside the limits (the manager's own code, driven by
+a simulated clock instead of its sockets' loop)."""
+
+import csv
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import examples
+from sp7_drake.live.cue import CueManager, CueOptions, Link
+from sp7_drake.live.emulator import plugin_datagrams
+from sp7_drake.mca.params import box_si, envelope_si
+from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.motion.scenarios import make_scenario
+from sp7_drake.twin.pipeline import load_pipeline_parts
+
+PARTS = load_pipeline_parts()
+FS = PARTS.mca.sample_rate_hz
+MOTION = make_scenario("lane_change", FS).values[: int(6 * FS)]
+DATAGRAMS = plugin_datagrams(MOTION, FS)
+SPEED, ACCELERATION = (np.array(v) for v in envelope_si(PARTS.commanded_mca.envelope))
+BOX = box_si(PARTS.mca.workspace)
+
+
+class FakeClock:
+    def __init__(self):
+        self.t = 1000.0
+
+    def __call__(self):
+        return self.t
+
+
+@settings(max_examples=examples(6), deadline=None)
+@given(loss=st.floats(0.0, 0.3), duplicate=st.floats(0.0, 0.3), reorder=st.floats(0.0, 0.3),
+       jitter_s=st.floats(0.0, 0.03), seed=st.integers(0, 2**32 - 1))
+def test_a_disturbed_stream_gives_smooth_targets_inside_the_limits(
+        tmp_path_factory, loss, duplicate, reorder, jitter_s, seed):
+    rng = np.random.default_rng(seed)
+    arrivals = []
+    for k, (t, data) in enumerate(DATAGRAMS):
+        if rng.random() < loss:
+            continue
+        at = (t - DATAGRAMS[0][0]) + rng.uniform(0.0, jitter_s)
+        if rng.random() < reorder:
+            at += 1.5 / 60.0            # overtaken by the next one
+        arrivals.append((at, data))
+        if rng.random() < duplicate:
+            arrivals.append((at + rng.uniform(0.0, 0.01), data))
+    arrivals.sort(key=lambda a: a[0])
+    out = tmp_path_factory.mktemp("stream")
+    clock = FakeClock()
+    manager = CueManager(PARTS.commanded_mca, PARTS.mca, CueOptions(
+        listen=("127.0.0.1", 0), control=("127.0.0.1", 0), controller=("127.0.0.1", 9),
+        grace_ticks=0), out, PARTS.geometry, clock=clock)
+    try:
+        manager._start = clock()
+        manager.link, manager.started = Link.CONNECTED, True
+        manager.next_alive = math.inf
+        manager._send_controller = _recorder(manager)
+        dt = 1.0 / FS
+        i = 0
+        for tick in range(int(8.0 * FS)):
+            now = tick * dt
+            while i < len(arrivals) and arrivals[i][0] <= now:
+                clock.t = manager._start + arrivals[i][0]
+                manager._plugin(arrivals[i][1], ("127.0.0.1", 1))
+                i += 1
+            clock.t = manager._start + now
+            manager.tick(now)
+    finally:
+        for sock in (manager.plugin_sock, manager.control_sock, manager.controller_sock):
+            sock.close()
+        for stream in (manager._sent, manager._reference, manager._events):
+            stream.close()
+    targets = np.array(manager.sent_targets)
+    assert len(targets) > 4.0 * FS
+    lower = np.array([BOX[a][0] for a in POSE_AXES])
+    upper = np.array([BOX[a][1] for a in POSE_AXES])
+    assert np.all(targets[:, :6] >= lower) and np.all(targets[:, :6] <= upper)
+    # Smooth: per tick the pose moves at most the envelope's speed, its rate changes at most
+    # by the envelope's acceleration (Q16.16 adds at most one LSB per value).
+    lsb = 2.0 / 65536
+    step = np.abs(np.diff(targets[:, :6], axis=0))
+    assert np.all(step <= SPEED * dt + lsb)
+    rate = np.diff(targets[:, :6], axis=0) / dt
+    assert np.all(np.abs(np.diff(rate, axis=0)) <= ACCELERATION * dt + 2 * lsb / dt)
+    # The tilt the MCA commands keeps to the perception thresholds.
+    with open(out / "reference.csv") as f:
+        tilt = np.degrees(np.array([[float(r["tilt_roll"]), float(r["tilt_pitch"])]
+                                    for r in csv.DictReader(f)]))
+    tilt_rate = np.diff(tilt, axis=0) / dt
+    assert np.abs(tilt_rate).max() <= 3.0 + 1e-6
+    assert np.abs(np.diff(tilt_rate, axis=0) / dt).max() <= 0.3 + 1e-6
+
+
+def _recorder(manager):
+    """Replace the manager's sending with a record of the EE targets' wire values."""
+    from sp7_drake.live.protocol import Command, EeTargets
+
+    manager.sent_targets = []
+    original = manager._send_controller
+
+    def record(command, payload=b"", values=()):
+        if command == Command.EE_TARGETS:
+            target = EeTargets.from_payload(payload)
+            manager.sent_targets.append(target.positions + target.velocities)
+        return original(command, payload, values)
+    return record
