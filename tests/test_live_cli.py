@@ -1,5 +1,6 @@
 """Bad arguments to the live commands: exit 2 naming the argument, nothing written."""
 
+import json
 import socket
 
 import pytest
@@ -40,6 +41,14 @@ def test_a_port_in_use_is_refused_and_nothing_is_written(tmp_path):
     assert result.returncode == 2 and "cannot listen there" in result.stderr
     assert cue.returncode == 2 and "--control" in cue.stderr
     assert not list(tmp_path.iterdir())
+
+
+def test_the_plant_step_can_be_chosen(tmp_path):
+    result = sp7("serve-twin", "--bind", "127.0.0.1:0", "--time-step", "0.001", "--duration",
+                 "0.5", "--out", tmp_path / "out", timeout=300)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["plant_step_s"] == 0.001 and summary["deadline"]["steps"] >= 400
 
 
 def test_a_file_given_as_out_is_refused(tmp_path):

@@ -101,8 +101,9 @@ def run(args) -> int:
         raise ArgumentError(f"{args.diagram}: serve-twin needs the full twin's description "
                             "(pipeline: full), not the MCA alone")
     if args.time_step is not None:
-        parts = dataclasses.replace(parts, plant_options=dataclasses.replace(
-            parts.plant_options, time_step_s=args.time_step))
+        parts = dataclasses.replace(parts, config=dataclasses.replace(
+            parts.config, plant=dataclasses.replace(parts.plant_options,
+                                                    time_step_s=args.time_step)))
     if not is_loopback(bind[0]):
         print(f"warning: listening on {bind[0]}, reachable from other machines",
               file=sys.stderr)

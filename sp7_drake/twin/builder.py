@@ -18,7 +18,8 @@ Output ports (sizes; units as in the systems that make them):
   joint_references (14)    the IK's crank and seat angles [rad] and rates [rad/s]
   ik_status (1)            failing-leg bit mask of the last reference (0 = reachable)
   joint_positions (7), joint_velocities (7)   measured by the drives' encoders [rad, rad/s]
-  actuation (7)            joint torques [N m];  drive_state (7) the drives' state codes
+  actuation (7)            joint torques [N m];  drive_state (28) PWM voltage, current,
+                           saturation flags and integrator per drive (JointDrives)
   plant_state              the plant's state (q, v)
   platform_pose (7)        true platform pose in W: x, y, z [m], quaternion w, x, y, z
   tracker_pose, hmd_pose (7), tracker_tracking, hmd_tracking (1), view_error (4)  sensors
