@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import gc
 import math
 import pathlib
 import select
@@ -399,6 +400,7 @@ class CueManager:
 
     # --- the loop --------------------------------------------------------------------
     def run(self, stop=lambda: False) -> dict:
+        gc.freeze()   # as serve.py: the collector's passes skip what was built
         self._start = self.clock()
         self.started_monotonic = self._start
         if not self.options.wait_for_control:

@@ -13,6 +13,7 @@ by T + period; a later finish counts its plant steps as late.
 from __future__ import annotations
 
 import dataclasses
+import gc
 import json
 import math
 import pathlib
@@ -210,6 +211,9 @@ class TwinServer:
         period = 1.0 / self.options.command_rate_hz
         steps_per_period = max(1, round(period / self.parts.plant_options.time_step_s))
         log_period = 1.0 / self.options.log_rate_hz
+        # What was built lives as long as the run: keep the cyclic collector off it, so its
+        # passes stay short (a full pass over the built twin took 0.17 s here, 3 us after).
+        gc.freeze()
         start = self.clock()
         self.started_monotonic = start
         next_sim, next_motion, next_log = period, 0.0, 0.0
