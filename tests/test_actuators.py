@@ -239,3 +239,26 @@ def test_closed_loop_on_the_drake_plant_reaches_the_ik_target():
     q = selector.get_output_port().Eval(selector.GetMyContextFromRoot(context))[:7]
     assert np.all(np.abs(q - q1[0]) < math.radians(0.5)), np.degrees(q - q1[0])
     assert np.all(peak <= drive_arrays(PARAMS).torque_limit)
+
+
+def test_setpoint_is_extrapolated_along_the_commanded_rate_until_the_next_command():
+    """With a command period, each period's target is q_cmd + v_cmd s (s the time since the
+    command arrived, at most the period); a new command starts again from s = 0."""
+    a = drive_arrays(PARAMS)
+    period = 3.5 * a.dt
+    drives = JointDrives(PARAMS, command_period_s=period)
+    context = drives.CreateDefaultContext()
+    rng = np.random.default_rng(8)
+    state = rng.normal(0, 0.1, 14)
+    drives.GetInputPort("joint_state").FixValue(context, state)
+    first, second = rng.normal(0, 0.1, 14), rng.normal(0, 0.1, 14)
+    integral = np.zeros(JOINTS)
+    for command, elapsed in [(first, 0.0), (first, a.dt), (first, 2 * a.dt), (first, 3 * a.dt),
+                             (first, period), (first, period), (second, 0.0), (second, a.dt)]:
+        drives.GetInputPort("joint_command").FixValue(context, command)
+        updated = drives.EvalUniquePeriodicDiscreteUpdate(context)
+        torque, integral, *_ = drive_step(a, integral, command[:7] + command[7:] * elapsed,
+                                          command[7:], state[:7], state[7:])
+        np.testing.assert_array_equal(updated.get_vector(0).get_value(), torque)
+        np.testing.assert_array_equal(updated.get_vector(1).get_value()[21:], integral)
+        context.SetDiscreteState(updated)
