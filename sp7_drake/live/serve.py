@@ -41,6 +41,8 @@ MOTION_PERIOD_S = 0.0125
 """MOTION_DATA period of the real controller [s] (80 Hz, docs/sp7_protocol.md section 6)."""
 HOME_TOLERANCE = 1e-5
 """Distance [m, rad] per axis within which the platform target counts as at the zero pose."""
+WARM_UP_S = 0.2
+"""Simulated time the twin runs at rest before it serves [s] (its clock starts there)."""
 DATAGRAMS_PER_PASS = 64
 """Datagrams handled between two looks at the clock (the rest wait in the socket)."""
 NEW_TARGET_S = 0.1
@@ -213,15 +215,21 @@ class TwinServer:
         log_period = 1.0 / self.options.log_rate_hz
         # What was built lives as long as the run: keep the cyclic collector off it, so its
         # passes stay short (a full pass over the built twin took 0.17 s here, 3 us after).
+        # Warm up at rest before the clock starts (first calls compile and allocate), so
+        # that the first served periods meet their deadlines.
+        self.twin.advance_to(WARM_UP_S)
+        self.motion_data(self.twin.status(), 0)
         gc.freeze()
-        start = self.clock()
+        start = self.clock() - self.twin.time()   # simulated time = time since start
         self.started_monotonic = start
-        next_sim, next_motion, next_log = period, 0.0, 0.0
+        next_sim = self.twin.time() + period
+        next_motion, next_log = next_sim, next_sim
         wall_start = time.perf_counter()
         try:
             while not stop():
                 now = self.clock() - start
-                if self.options.duration_s is not None and now >= self.options.duration_s:
+                if self.options.duration_s is not None and \
+                        now - WARM_UP_S >= self.options.duration_s:
                     break
                 wait = next_sim - now
                 if wait > 0:
