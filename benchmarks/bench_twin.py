@@ -13,7 +13,11 @@ repeats, taken alternately in one run, so that their ratio (twin / plant) is mea
 the same machine under the same load.
 
 Targets: twin >= 0.6x the plant alone for both loop models at 1 ms and 2 ms, and the twin
->= 3x real time at 1 ms.
+>= 3x real time at 1 ms. The second is met; the ratio is about 0.5 at 1 ms and 0.4 at 2 ms
+(December 2026, 2-core VM). What bounds it: the plant's own step takes ~1.4x longer inside
+the twin than alone (perf: the twin's motion makes SAP ~15 % dearer, the Python systems run
+between steps evict its caches), then the Python systems' calls (the MCA's, the drives' at
+500 Hz, the sensors' at 100 Hz) and Drake's per-step work for the ~30 systems and loggers.
 """
 
 import argparse
