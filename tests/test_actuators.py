@@ -215,7 +215,7 @@ def test_closed_loop_on_the_drake_plant_reaches_the_ik_target():
     builder = DiagramBuilder()
     plant, _, _ = AddSp7Plant(builder, geometry, PlantOptions(time_step_s=2e-3,
                                                               loop_model="massless_rods"))
-    drives = builder.AddSystem(JointDrives(PARAMS))
+    drives = builder.AddSystem(JointDrives(PARAMS, offset_s=1e-3))  # as in MakeSp7Twin
     selector = builder.AddSystem(MatrixGain(joint_state_selector(plant)))
     command = builder.AddSystem(ConstantVectorSource(np.concatenate([q1[0], np.zeros(7)])))
     builder.Connect(plant.get_state_output_port(), selector.get_input_port())

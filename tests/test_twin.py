@@ -10,6 +10,9 @@ import sys
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
 
 from conftest import system_program
 from sp7_drake.config import ParameterError
@@ -22,7 +25,9 @@ from sp7_drake.drives.joint_drives import drive_arrays
 from sp7_drake.twin.config import FullPipelineConfig, load_pipeline
 from sp7_drake.twin.pipeline import load_pipeline_parts
 from sp7_drake.twin.poses import tracking_errors
-from sp7_drake.twin.simulate import simulate_twin
+from sp7_drake.mca.pipeline import motion_source
+from sp7_drake.twin.builder import MakeSp7Twin
+from sp7_drake.twin.simulate import LOGGED_PORTS, initial_state, simulate_twin
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
@@ -74,6 +79,36 @@ def test_a_run_repeats_exactly_from_its_seed():
     np.testing.assert_array_equal(first.hmd_pose, again.hmd_pose)
     np.testing.assert_array_equal(first.view_error, again.view_error)
     assert not np.array_equal(first.hmd_pose, other.hmd_pose)
+
+
+def _logged_twin(sample_after_step: bool, loop_model: str, time_step_s: float) -> dict:
+    """2 s of braking through MakeSp7Twin, every logged port at 125 Hz."""
+    parts = load_pipeline_parts()
+    twin = MakeSp7Twin(parts.commanded_mca, parts.geometry, parts.actuators,
+                       PlantOptions(time_step_s, loop_model), parts.sensors,
+                       sample_after_step=sample_after_step)
+    builder = DiagramBuilder()
+    source = builder.AddSystem(motion_source(make_scenario("braking", 125.0).values, 1 / 125))
+    system = builder.AddSystem(twin.diagram)
+    builder.Connect(source.get_output_port(), system.GetInputPort("vehicle_motion"))
+    loggers = {port: LogVectorOutput(system.GetOutputPort(port), builder, 1 / 125)
+               for port in set(LOGGED_PORTS.values())}
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    initial_state(twin, parts.actuators, context)
+    Simulator(diagram, context).AdvanceTo(2.0)
+    return {port: logger.FindLog(context).data() for port, logger in loggers.items()}
+
+
+@pytest.mark.parametrize("loop_model, time_step_s",
+                         [("massless_rods", 2e-3), ("rods", 2e-3), ("massless_rods", 1e-3)])
+def test_sampling_half_a_step_after_the_plant_equals_sampled_plant_ports(loop_model,
+                                                                         time_step_s):
+    live = _logged_twin(True, loop_model, time_step_s)
+    sampled = _logged_twin(False, loop_model, time_step_s)
+    assert np.ptp(live["plant_state"], axis=1).max() > 1e-3  # the platform moved
+    for port in live:
+        np.testing.assert_array_equal(live[port], sampled[port], err_msg=port)
 
 
 def test_simulate_command_writes_every_output(tmp_path):

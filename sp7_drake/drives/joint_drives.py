@@ -206,10 +206,12 @@ class JointDrives(LeafSystem):
     interpolation's [last command (14), time since it arrived (1)]; an update is one compiled
     call (drive_period) that writes them in place.
     command_period_s: the period of joint_command, the longest the drives extrapolate a
-    command along its rate (0: the command is held as it is).
+    command along its rate (0: the command is held as it is). offset_s: time of the first
+    update [s].
     """
 
-    def __init__(self, params: ActuatorParams, command_period_s: float = 0.0):
+    def __init__(self, params: ActuatorParams, command_period_s: float = 0.0,
+                 offset_s: float = 0.0):
         super().__init__()
         if not command_period_s >= 0.0:
             raise ValueError(f"command_period_s must be >= 0, got {command_period_s!r}")
@@ -223,7 +225,7 @@ class JointDrives(LeafSystem):
         self._setpoint = self.DeclareDiscreteState(2 * JOINTS + 1)
         self.DeclareStateOutputPort("actuation", self._torque)
         self.DeclareStateOutputPort("drive_state", self._drive)
-        self.DeclarePeriodicDiscreteUpdateEvent(self._arrays.dt, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(self._arrays.dt, offset_s, self._update)
         # Load the compiled kernel now, not in the first simulated step.
         drive_period(self._packed, self._arrays.dt, self._command_period, np.zeros(2 * JOINTS),
                      np.zeros(2 * JOINTS), np.zeros(JOINTS), np.zeros(DRIVE_STATE),

@@ -62,7 +62,7 @@ class ControllerTwin:
         builder = DiagramBuilder()
         follower = builder.AddNamedSystem("target_follower", TargetFollower(
             follower_limits(speed, acceleration, lower, upper, 1.0 / command_rate_hz),
-            ZERO_POSE))
+            ZERO_POSE, self.twin.control_offset_s))
         twin = builder.AddNamedSystem("sp7_twin", self.twin.diagram)
         builder.Connect(follower.GetOutputPort("platform_target"),
                         twin.GetInputPort("platform_target"))

@@ -37,18 +37,18 @@ def goal_pose(goal: np.ndarray, t: float) -> np.ndarray:
 
 class TargetFollower(LeafSystem):
     """Input `goal` (GOAL_SIZE); output `platform_target` (12: pose [m, rad], twist [m/s,
-    rad/s]), discrete at period_s, starting at initial_pose (6) at rest.
+    rad/s]), discrete at period_s from offset_s [s], starting at initial_pose (6) at rest.
 
     limits: EnvelopeArrays for one instance (speed, acceleration, lower, upper (1, 6), dt =
     period_s)."""
 
-    def __init__(self, limits: EnvelopeArrays, initial_pose):
+    def __init__(self, limits: EnvelopeArrays, initial_pose, offset_s: float = 0.0):
         super().__init__()
         self._limits = limits
         self._goal = self.DeclareVectorInputPort("goal", GOAL_SIZE)
         initial = initial_envelope_state(np.asarray(initial_pose, float)[None, :])[0]
         self._state = self.DeclareDiscreteState(BasicVector(initial))
-        self.DeclarePeriodicDiscreteUpdateEvent(limits.dt, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(limits.dt, offset_s, self._update)
         self.DeclareVectorOutputPort("platform_target", 12, self._output,
                                      {self.discrete_state_ticket(self._state)})
         self._scratch = np.zeros(12)

@@ -14,8 +14,9 @@ from sp7_drake.mca.systems import (
     InputScaling, MotionEnvelope, RotationalChannel, TiltCoordination, TranslationalChannel)
 
 
-def MakeClassicalMca(params: ClassicalMcaParams | None = None) -> Diagram:
-    """The classical washout MCA, discrete at params.sample_rate_hz.
+def MakeClassicalMca(params: ClassicalMcaParams | None = None, offset_s: float = 0.0) -> Diagram:
+    """The classical washout MCA, discrete at params.sample_rate_hz, first update at
+    offset_s [s].
 
     Input port ``vehicle_motion`` (6): linear acceleration [m/s^2] (gravity not included)
     and angular velocity [rad/s] of the vehicle in its body frame (x forward, y left, z up).
@@ -31,16 +32,16 @@ def MakeClassicalMca(params: ClassicalMcaParams | None = None) -> Diagram:
     builder = DiagramBuilder()
     scaling = builder.AddNamedSystem("input_scaling", InputScaling(packed.scaling))
     translational = builder.AddNamedSystem("translational_channel",
-                                           TranslationalChannel(packed.translational))
+                                           TranslationalChannel(packed.translational, offset_s))
     rotational = builder.AddNamedSystem("rotational_channel",
-                                        RotationalChannel(packed.rotational))
-    tilt = builder.AddNamedSystem("tilt_coordination", TiltCoordination(packed.tilt))
+                                        RotationalChannel(packed.rotational, offset_s))
+    tilt = builder.AddNamedSystem("tilt_coordination", TiltCoordination(packed.tilt, offset_s))
     mux = builder.AddNamedSystem(
         "combiner_inputs", Multiplexer([TRANSLATIONAL_STATE, ROTATIONAL_STATE, TILT_STATE]))
     combiner = builder.AddNamedSystem(
         "combiner", AffineSystem(D=packed.combiner_d, y0=packed.combiner_y0[0]))
     envelope = builder.AddNamedSystem(
-        "motion_envelope", MotionEnvelope(packed.envelope, packed.combiner_y0[0, 0:6]))
+        "motion_envelope", MotionEnvelope(packed.envelope, packed.combiner_y0[0, 0:6], offset_s))
     tilt_out = builder.AddNamedSystem("tilt_output", MatrixGain(np.eye(2, TILT_STATE)))
 
     builder.ExportInput(scaling.GetInputPort("vehicle_motion"), "vehicle_motion")

@@ -4,7 +4,7 @@ Each system keeps its packed parameters (one set) as an abstract parameter of it
 so that a running MCA can be retuned (sp7_drake.mca.live), and calls one compiled step
 function per sample; all state lives in the Context (one discrete state vector per system,
 layout in channels.py, outputs first). Discrete at the MCA sample period, first update at
-t = 0. Outputs are state output ports, so reading them costs no Python.
+t = offset_s (default 0; the twin samples half a plant step after the plant's steps). Outputs are state output ports, so reading them costs no Python.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ class _WashoutChannel(_TunableSystem):
     """scaled_motion (6), platform_reference (12) -> state: one washout channel, whose step
     function also reads the previous sample's platform reference."""
 
-    def __init__(self, arrays, update, state_size: int):
+    def __init__(self, arrays, update, state_size: int, offset_s: float = 0.0):
         super().__init__()
         self._declare_arrays(arrays)
         self._step = update
@@ -85,7 +85,7 @@ class _WashoutChannel(_TunableSystem):
         self._reference = self.DeclareVectorInputPort("platform_reference", 12)
         state = self.DeclareDiscreteState(state_size)
         self.DeclareStateOutputPort("state", state)
-        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, offset_s, self._update)
         _warm_up(update, arrays, state_size, 6, 12)
 
     def _update(self, context, discrete_state):
@@ -101,8 +101,8 @@ class TranslationalChannel(_WashoutChannel):
     (platform_reference[3:6]) rotates the acceleration into W.
     """
 
-    def __init__(self, arrays: TranslationalArrays):
-        super().__init__(arrays, translational_update, TRANSLATIONAL_STATE)
+    def __init__(self, arrays: TranslationalArrays, offset_s: float = 0.0):
+        super().__init__(arrays, translational_update, TRANSLATIONAL_STATE, offset_s)
 
 
 class RotationalChannel(_WashoutChannel):
@@ -112,8 +112,8 @@ class RotationalChannel(_WashoutChannel):
     sample's orientation (platform_reference[3:6]) feeds the Euler-rate transform.
     """
 
-    def __init__(self, arrays: RotationalArrays):
-        super().__init__(arrays, rotational_update, ROTATIONAL_STATE)
+    def __init__(self, arrays: RotationalArrays, offset_s: float = 0.0):
+        super().__init__(arrays, rotational_update, ROTATIONAL_STATE, offset_s)
 
 
 class TiltCoordination(_TunableSystem):
@@ -123,13 +123,13 @@ class TiltCoordination(_TunableSystem):
     stay below the configured perception thresholds at every sample.
     """
 
-    def __init__(self, arrays: TiltArrays):
+    def __init__(self, arrays: TiltArrays, offset_s: float = 0.0):
         super().__init__()
         self._declare_arrays(arrays)
         self._scaled = self.DeclareVectorInputPort("scaled_motion", 6)
         state = self.DeclareDiscreteState(TILT_STATE)
         self.DeclareStateOutputPort("state", state)
-        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, offset_s, self._update)
         _warm_up(tilt_update, arrays, TILT_STATE, 6)
 
     def _update(self, context, discrete_state):
@@ -145,7 +145,7 @@ class MotionEnvelope(_TunableSystem):
     starts, at rest (the MCA's neutral pose).
     """
 
-    def __init__(self, arrays: EnvelopeArrays, rest_pose):
+    def __init__(self, arrays: EnvelopeArrays, rest_pose, offset_s: float = 0.0):
         super().__init__()
         self._declare_arrays(arrays)
         self._target = self.DeclareVectorInputPort("washout_pose", 12)
@@ -153,7 +153,7 @@ class MotionEnvelope(_TunableSystem):
         self._output = self.DeclareVectorOutputPort(
             "platform_reference", 12, self._calc,
             prerequisites_of_calc={self.xd_ticket(), self.all_input_ports_ticket()})
-        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(arrays.dt, offset_s, self._update)
         envelope_reference(arrays, 0, initial_envelope_state(rest_pose)[0], np.zeros(12),
                            np.zeros(12))  # load the compiled kernel while building
 

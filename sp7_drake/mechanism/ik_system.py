@@ -56,7 +56,8 @@ def ik_command(legs: LegVectors, reference: np.ndarray, held: np.ndarray) -> tup
 class InverseKinematics(LeafSystem):
     """Closed-form IK of the SP7 hexapod + seat yaw as a discrete Drake system."""
 
-    def __init__(self, legs: LegVectors, period_s: float, initial_pose: np.ndarray):
+    def __init__(self, legs: LegVectors, period_s: float, initial_pose: np.ndarray,
+                 offset_s: float = 0.0):
         super().__init__()
         self._legs = legs
         joints, status = inverse_kinematics(legs, initial_pose)
@@ -69,7 +70,7 @@ class InverseKinematics(LeafSystem):
         self.DeclareStateOutputPort("joint_command", command)
         self.DeclareStateOutputPort("reachability", reachability)
         self._command, self._reachability = command, reachability
-        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, offset_s, self._update)
         # Load the compiled kernels now, not in the first simulated step.
         ik_command(legs, np.r_[initial_pose, np.zeros(6)], np.zeros(14))
 

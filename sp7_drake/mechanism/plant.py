@@ -10,6 +10,11 @@ Two loop models (PlantOptions.loop_model):
 Both constraint kinds are handled by Drake's SAP solver only, so the plant is discrete with
 DiscreteContactApproximation kSap. AddSp7Plant never simulates.
 
+Output ports are live by default (Drake's use_sampled_output_ports = False): the step is a
+discrete update, and the ports are computed from the state the last step produced. With
+sampled ports the step is an unrestricted update, after which the Simulator asks every system
+of the Diagram for its witness functions (a call into each Python LeafSystem per step).
+
 Inputs: the actuation input port (torques [N m], crank_0..5 then seat_yaw). With
 servo_gains the seven actuators are also Drake's implicit PD servos, u = u_ff -
 kp (q - q_d) - kd (v - v_d): then the model instance's desired-state input port ([q_d (7) rad,
@@ -88,17 +93,20 @@ def _add_distance_constraints(plant: MultibodyPlant, geometry: Sp7Geometry) -> N
 
 
 def AddSp7Plant(builder: DiagramBuilder, geometry: Sp7Geometry,
-                options: PlantOptions = PlantOptions(), servo_gains: ServoGains | None = None
+                options: PlantOptions = PlantOptions(), servo_gains: ServoGains | None = None,
+                sampled_output_ports: bool = False
                 ) -> tuple[MultibodyPlant, SceneGraph, ModelInstanceIndex]:
     """Adds the finalised SP7 plant and its SceneGraph to builder.
 
     servo_gains: None (torque input only) or the gains of the PD servos (module docstring).
+    sampled_output_ports: Drake's option of that name (module docstring).
     Returns (plant, scene_graph, model_instance). Actuation input: crank_0..5 torques [N m]
     then seat_yaw [N m], in that order.
     """
     _check(options, servo_gains)
     config = MultibodyPlantConfig(time_step=options.time_step_s,
-                                  discrete_contact_approximation="sap")
+                                  discrete_contact_approximation="sap",
+                                  use_sampled_output_ports=sampled_output_ports)
     plant, scene_graph = AddMultibodyPlant(config, builder)
     rods = options.loop_model == "rods"
     text = render_sp7(geometry) if rods else render_massless_rods(geometry)

@@ -24,6 +24,15 @@ Output ports (sizes; units as in the systems that make them):
   platform_pose (7)        true platform pose in W: x, y, z [m], quaternion w, x, y, z
   tracker_pose, hmd_pose (7), tracker_tracking, hmd_tracking (1), view_error (4)  sensors
   body_poses, query_object for viewers (RodVisuals, MeshcatVisualizer)
+
+Timing: the plant steps at t = k h (h = plant_options.time_step_s) with live output ports;
+every other discrete system (MCA, IK, drives, Vive devices, compensation) updates at its own
+period from offset h / 2, so each update reads the state the plant's latest step produced,
+and the drives' torque acts from the next step on. That is what the same systems updating at
+t = k h read from a plant with sampled output ports (an unrestricted update, handled before
+the discrete ones): runs are equal bit for bit (tests/test_twin.py), and faster, because after
+an unrestricted update the Simulator asks every Python system for witness functions, and
+sampled ports copy the plant's outputs into its state at every step.
 """
 
 from __future__ import annotations
@@ -61,9 +70,11 @@ class Sp7Twin:
     mca_params: ClassicalMcaParams | None
     initial_pose: np.ndarray          # (6) task pose the plant starts at [m, rad]
     command_period_s: float           # the IK's sample period [s]
+    control_offset_s: float           # first update of the systems around the plant [s]
 
 
-def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_angles_port):
+def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint_angles_port,
+                 offset_s: float):
     """Vive devices on the platform and the head, and both motion compensations. Returns
     (the true platform pose port, the devices by name, the compensation)."""
     X_PT, X_SH = tracker_mount(sensors.mounts), hmd_mount(sensors.mounts)
@@ -76,13 +87,14 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
     devices = {}
     for device_id, (name, params, pose, velocity) in enumerate(
             (("tracker", sensors.tracker, 2, 3), ("hmd", sensors.hmd, 4, 5))):
-        device = builder.AddNamedSystem(f"vive_{name}", ViveDevice(params, seed, device_id))
+        device = builder.AddNamedSystem(f"vive_{name}", ViveDevice(params, seed, device_id,
+                                                                           offset_s))
         builder.Connect(split.get_output_port(pose), device.GetInputPort("true_pose"))
         builder.Connect(split.get_output_port(velocity), device.GetInputPort("true_velocity"))
         devices[name] = device
     compensation = builder.AddNamedSystem("motion_compensation", MotionCompensation(
         leg_vectors(geometry), X_PT, 1.0 / sensors.hmd.rate_hz,
-        home_height_m=geometry.home_height_m))
+        home_height_m=geometry.home_height_m, offset_s=offset_s))
     builder.Connect(devices["tracker"].GetOutputPort("measured_pose"),
                     compensation.GetInputPort("tracker_pose"))
     builder.Connect(devices["hmd"].GetOutputPort("measured_pose"),
@@ -96,14 +108,17 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
 def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
                 actuators: ActuatorParams, plant_options: PlantOptions,
                 sensors: ViveParams | None = None, seed: int = 0,
-                command_rate_hz: float = 250.0) -> Sp7Twin:
+                command_rate_hz: float = 250.0, sample_after_step: bool = True) -> Sp7Twin:
     """The twin: with mca_params, fed `vehicle_motion` at the MCA rate; without, the
-    controller twin fed `platform_target`, sampled by its IK at command_rate_hz [Hz]."""
+    controller twin fed `platform_target`, sampled by its IK at command_rate_hz [Hz].
+    sample_after_step False: the plant's sampled output ports and every update at t = k h,
+    the equivalent, slower arrangement (module docstring: Timing)."""
     builder = DiagramBuilder()
+    offset = 0.5 * plant_options.time_step_s if sample_after_step else 0.0
     if mca_params is not None:
         dt = 1.0 / mca_params.sample_rate_hz
         initial = np.array(neutral_pose(mca_params))
-        mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params))
+        mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params, offset))
         builder.ExportInput(mca.GetInputPort("vehicle_motion"), "vehicle_motion")
         reference = mca.GetOutputPort("platform_reference")
         builder.ExportOutput(mca.GetOutputPort("tilt"), "tilt")
@@ -113,9 +128,11 @@ def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
         target = builder.AddNamedSystem("platform_target", MatrixGain(np.eye(12)))
         builder.ExportInput(target.get_input_port(), "platform_target")
         reference = target.get_output_port()
-    ik = builder.AddNamedSystem("ik", InverseKinematics(leg_vectors(geometry), dt, initial))
-    plant, scene_graph, _ = AddSp7Plant(builder, geometry, plant_options)
-    drives = builder.AddNamedSystem("joint_drives", JointDrives(actuators, dt))
+    ik = builder.AddNamedSystem("ik", InverseKinematics(leg_vectors(geometry), dt, initial,
+                                                        offset))
+    plant, scene_graph, _ = AddSp7Plant(builder, geometry, plant_options,
+                                        sampled_output_ports=not sample_after_step)
+    drives = builder.AddNamedSystem("joint_drives", JointDrives(actuators, dt, offset))
     joint_state = builder.AddNamedSystem("joint_state", MatrixGain(joint_state_selector(plant)))
     split = builder.AddNamedSystem("joint_state_split", Demultiplexer([7, 7]))
 
@@ -126,7 +143,7 @@ def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
     builder.Connect(joint_state.get_output_port(), split.get_input_port())
     builder.Connect(drives.GetOutputPort("actuation"), plant.get_actuation_input_port())
     platform_pose, devices, compensation = _add_sensors(
-        builder, plant, geometry, sensors or ViveParams(), seed, split.get_output_port(0))
+        builder, plant, geometry, sensors or ViveParams(), seed, split.get_output_port(0), offset)
 
     builder.ExportOutput(reference, "platform_reference")
     builder.ExportOutput(ik.GetOutputPort("joint_command"), "joint_references")
@@ -146,7 +163,7 @@ def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
     builder.ExportOutput(scene_graph.get_query_output_port(), "query_object")
     diagram = builder.Build()
     diagram.set_name("sp7_twin")
-    return Sp7Twin(diagram, plant, geometry, mca_params, initial, dt)
+    return Sp7Twin(diagram, plant, geometry, mca_params, initial, dt, offset)
 
 
 def AddTwinViewers(builder: DiagramBuilder, twin_system, twin: Sp7Twin, meshcat: Meshcat,

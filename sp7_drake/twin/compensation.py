@@ -139,7 +139,7 @@ class MotionCompensation(LeafSystem):
 
     def __init__(self, legs: LegVectors, X_CT: RigidTransform, period_s: float,
                  initial_guess: np.ndarray | None = None, reference: str = "platform",
-                 home_height_m: float = 0.4):
+                 home_height_m: float = 0.4, offset_s: float = 0.0):
         super().__init__()
         if reference not in REFERENCES:
             raise ValueError(f"reference must be one of {REFERENCES}, got {reference!r}")
@@ -160,7 +160,7 @@ class MotionCompensation(LeafSystem):
         self.DeclareStateOutputPort("hmd_in_reference_fk", self._b)
         self.DeclareStateOutputPort("view_error", self._error)
         self.DeclareStateOutputPort("fk_converged", self._converged)
-        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, offset_s, self._update)
         self._X_TC = transform_to_pose(X_CT.inverse())
         compensation_update(legs, self._X_TC, reference == "seat", IDENTITY_POSE, IDENTITY_POSE,
                             np.zeros(7), IDENTITY_POSE, IDENTITY_POSE, guess.copy(),

@@ -64,7 +64,8 @@ class ViveDevice(LeafSystem):
     1 while the output is a fresh sample, 0 while it holds the last valid one (a loss, or
     before the first sample has passed the delay line; then the pose is IDENTITY_POSE).
 
-    Sample k is vive_model.measure_samples of the true pose taken at t_k, so a run equals
+    Sample k is taken at t_k = offset_s + k / rate (offset_s default 0); it is
+    vive_model.measure_samples of the true pose taken at t_k, so a run equals
     vive_model.measure_trajectory on the same samples, except that a lost sample holds the
     last valid one here (the trajectory tools see the grossly wrong pose the device reports).
 
@@ -78,7 +79,7 @@ class ViveDevice(LeafSystem):
     count, start of the last loss, the delay line], measured_pose, tracking.
     """
 
-    def __init__(self, params: DeviceParams, seed: int, device_id: int):
+    def __init__(self, params: DeviceParams, seed: int, device_id: int, offset_s: float = 0.0):
         super().__init__()
         self._params, self._seed, self._id = params, int(seed), int(device_id)
         self._n = vive_model.delay_samples(params)
@@ -100,7 +101,7 @@ class ViveDevice(LeafSystem):
         self._tracking = self.DeclareDiscreteState(1)
         self.DeclareStateOutputPort("measured_pose", self._measured)
         self.DeclareStateOutputPort("tracking", self._tracking)
-        self.DeclarePeriodicDiscreteUpdateEvent(1.0 / params.rate_hz, 0.0, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(1.0 / params.rate_hz, offset_s, self._update)
         kernel.device_update(*self._model, IDENTITY_POSE, 0.0, memory.copy(),
                              IDENTITY_POSE.copy(), np.zeros(1))  # load the compiled kernel now
 
