@@ -9,7 +9,7 @@ from collections.abc import Callable
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 
 from sp7_drake.mca.params import ClassicalMcaParams
 from sp7_drake.mca.pipeline import motion_source
@@ -77,20 +77,32 @@ LOGGED_PORTS = {
 
 @dataclasses.dataclass
 class TwinHarness:
-    """A cueing twin fed by a vehicle-motion source, with loggers (and viewers) around it."""
+    """A cueing twin fed by a vehicle-motion source, with one logger (and viewers) around it.
+
+    The logger records LOGGED_PORTS and the vehicle motion side by side through one
+    Multiplexer (one Drake system instead of fourteen: the Simulator visits every system at
+    every step); columns[name] is each one's slice of the logged vector."""
 
     diagram: Diagram
     twin: Sp7Twin
-    loggers: dict
+    logger: object
+    columns: dict
     visualizer: object | None
+
+    def logs(self, context) -> tuple[np.ndarray, dict]:
+        """(sample times (K,) [s], {name: (K, size) samples}) logged in context."""
+        log = self.logger.FindLog(context)
+        data = log.data().T
+        return log.sample_times(), {name: data[:, part] for name, part in self.columns.items()}
 
 
 def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                     geometry: Sp7Geometry, actuators: ActuatorParams,
                     plant_options: PlantOptions, log_period_s: float, meshcat=None,
                     sensors=None, seed: int = 0) -> TwinHarness:
-    """Source of vehicle_motion (K, 6) at the MCA rate -> the twin -> a logger on each of
-    LOGGED_PORTS (and the vehicle motion); with meshcat (the caller's), the viewers."""
+    """Source of vehicle_motion (K, 6) at the MCA rate -> the twin -> a logger of
+    LOGGED_PORTS and the vehicle motion every log_period_s; with meshcat (the caller's), the
+    viewers."""
     twin = MakeSp7Twin(mca_params, geometry, actuators, plant_options, sensors, seed)
     builder = DiagramBuilder()
     source = builder.AddNamedSystem(
@@ -98,21 +110,23 @@ def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
     twin_system = builder.AddNamedSystem("sp7_twin", twin.diagram)
     builder.Connect(source.get_output_port(), twin_system.GetInputPort("vehicle_motion"))
 
-    def log(port, name):
-        sink = LogVectorOutput(port, builder, log_period_s)
-        sink.set_name(f"log_{name}")
-        return sink
-
-    loggers = {name: log(twin_system.GetOutputPort(port), name)
-               for name, port in LOGGED_PORTS.items()}
-    loggers["vehicle_motion"] = log(source.get_output_port(), "vehicle_motion")
+    ports = {name: twin_system.GetOutputPort(port) for name, port in LOGGED_PORTS.items()}
+    ports["vehicle_motion"] = source.get_output_port()
+    sizes = [port.size() for port in ports.values()]
+    logged = builder.AddNamedSystem("logged_ports", Multiplexer(sizes))
+    for i, port in enumerate(ports.values()):
+        builder.Connect(port, logged.get_input_port(i))
+    logger = LogVectorOutput(logged.get_output_port(), builder, log_period_s)
+    logger.set_name("log")
+    ends = np.cumsum(sizes)
+    columns = {name: slice(end - size, end) for name, size, end in zip(ports, sizes, ends)}
     visualizer = None
     if meshcat is not None:
         visualizer = AddTwinViewers(builder, twin_system, twin, meshcat,
                                     plant_options.loop_model)
     diagram = builder.Build()
     diagram.set_name("sp7_simulation")
-    return TwinHarness(diagram, twin, loggers, visualizer)
+    return TwinHarness(diagram, twin, logger, columns, visualizer)
 
 
 def _stops(duration: float, dt: float | None) -> np.ndarray:
@@ -164,12 +178,8 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         parts.visualizer.StopRecording()
         parts.visualizer.PublishRecording()
 
-    def data(name):
-        log = parts.loggers[name].FindLog(context)
-        return log.sample_times(), log.data().T
-
-    t, states = data("plant_state")
-    logs = {name: data(name)[1] for name in parts.loggers}
+    t, logs = parts.logs(context)
+    states = logs["plant_state"]
     return TwinRun(
         t=t, vehicle_motion=logs["vehicle_motion"], platform_reference=logs["platform_reference"],
         tilt=logs["tilt"], joint_command=logs["joint_command"],
