@@ -33,23 +33,12 @@ import numpy as np
 
 from sp7_drake.live.compare import agreement, ideal_mca_input
 from sp7_drake.live.emulator import plugin_datagrams, send_paced
-from sp7_drake.live.protocol import Command, decode_frame, encode_frame
+from sp7_drake.live.probes import LOOPBACK, free_ports, wait_for_controller, wait_for_motion_data
 from sp7_drake.motion.scenarios import make_scenario
 from sp7_drake.twin.pipeline import load_pipeline_parts
 from sp7_drake.twin.simulate import simulate_twin
 
-LOOPBACK = "127.0.0.1"
 SCENARIOS = ("braking", "lane_change", "takeoff", "tunnel_pitch")
-
-
-def _free_ports(count):
-    socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(count)]
-    for s in socks:
-        s.bind((LOOPBACK, 0))
-    ports = [s.getsockname()[1] for s in socks]
-    for s in socks:
-        s.close()
-    return ports
 
 
 def _sp7(*args):
@@ -64,37 +53,6 @@ def _rss_mb(pid):
             if line.startswith("VmRSS:"):
                 return int(line.split()[1]) / 1024.0
     return float("nan")
-
-
-def _wait_connected(control_port, timeout=300.0):
-    deadline = time.monotonic() + timeout
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.settimeout(0.3)
-        while time.monotonic() < deadline:
-            s.sendto(b"STAT", (LOOPBACK, control_port))
-            try:
-                reply = s.recvfrom(256)[0]
-            except socket.timeout:
-                continue
-            if int(reply.split()[-1]) > 0:
-                return
-            time.sleep(0.2)
-    raise TimeoutError("the cueing manager did not connect")
-
-
-def _wait_answering(port, timeout=300.0):
-    deadline = time.monotonic() + timeout
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.settimeout(0.2)
-        while time.monotonic() < deadline:
-            s.sendto(encode_frame(1, Command.CONNECT), (LOOPBACK, port))
-            try:
-                if decode_frame(s.recvfrom(256)[0]).command == Command.CMD_REPLY:
-                    s.sendto(encode_frame(2, Command.DISCONNECT), (LOOPBACK, port))
-                    return
-            except socket.timeout:
-                continue
-    raise TimeoutError("serve-twin did not answer")
 
 
 def _stream(seconds, fs):
@@ -113,17 +71,17 @@ def run_once(step, seconds, out, soak=False):
     parts = load_pipeline_parts()
     fs = parts.mca.sample_rate_hz
     motion, datagrams = _stream(seconds, fs)
-    controller, listen, control = _free_ports(3)
+    controller, listen, control = free_ports(3)
     server = _sp7("serve-twin", "--bind", f"{LOOPBACK}:{controller}", "--time-step", step,
                   "--out", out / "server")
     cue = None
     memory = []
     try:
-        _wait_answering(controller)
+        wait_for_controller(controller, timeout=300.0)
         cue = _sp7("cue", "--listen", f"{LOOPBACK}:{listen}", "--control",
                    f"{LOOPBACK}:{control}", "--controller", f"{LOOPBACK}:{controller}",
                    "--rate", "60", "--out", out / "cue")
-        _wait_connected(control)
+        wait_for_motion_data(control, timeout=300.0)
         stop = threading.Event()
 
         def sample_memory():

@@ -4,44 +4,18 @@ and stopping them (every process is stopped, every socket closed, whatever the t
 from __future__ import annotations
 
 import contextlib
+import csv
 import json
 import os
 import pathlib
 import signal
-import socket
 import subprocess
 import sys
-import time
 
-from sp7_drake.live.protocol import Command, decode_frame, encode_frame
+from sp7_drake.live.probes import (  # noqa: F401 (the tests' one place to take them from)
+    LOOPBACK, control, free_ports, udp_socket, wait_for_controller, wait_for_motion_data)
 
-LOOPBACK = "127.0.0.1"
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
-
-
-def free_ports(count: int) -> list[int]:
-    """count distinct free UDP ports on the loopback interface."""
-    socks = []
-    try:
-        for _ in range(count):
-            s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-            s.bind((LOOPBACK, 0))
-            socks.append(s)
-        return [s.getsockname()[1] for s in socks]
-    finally:
-        for s in socks:
-            s.close()
-
-
-@contextlib.contextmanager
-def udp_socket(timeout: float = 1.0):
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind((LOOPBACK, 0))
-    s.settimeout(timeout)
-    try:
-        yield s
-    finally:
-        s.close()
 
 
 @contextlib.contextmanager
@@ -75,44 +49,11 @@ def stop(process, timeout: float = 60.0, signal_it: bool = True) -> tuple[int, s
     return process.returncode, err
 
 
-def wait_for_controller(port: int, timeout: float = 120.0) -> None:
-    """Until a CONNECT to the server on port is answered (then DISCONNECT, so the port is
-    free for the real client)."""
-    deadline = time.monotonic() + timeout
-    with udp_socket(0.2) as s:
-        while time.monotonic() < deadline:
-            s.sendto(encode_frame(1, Command.CONNECT), (LOOPBACK, port))
-            try:
-                data, _ = s.recvfrom(256)
-            except socket.timeout:
-                continue
-            if decode_frame(data).command == Command.CMD_REPLY:
-                s.sendto(encode_frame(2, Command.DISCONNECT), (LOOPBACK, port))
-                time.sleep(0.05)
-                return
-    raise TimeoutError(f"no controller answered on port {port} within {timeout} s")
-
-
-def control(port: int, word: bytes, timeout: float = 1.0) -> bytes | None:
-    """Send a control word to `sp7 cue`; its reply, or None."""
-    with udp_socket(timeout) as s:
-        s.sendto(word, (LOOPBACK, port))
-        try:
-            return s.recvfrom(256)[0]
-        except socket.timeout:
-            return None
-
-
-def wait_for_motion_data(control_port: int, timeout: float = 120.0) -> None:
-    """Until `sp7 cue` on control_port reports MOTION_DATA received (it is connected)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        reply = control(control_port, b"STAT", 0.3)
-        if reply and int(reply.split()[-1]) > 0:
-            return
-        time.sleep(0.1)
-    raise TimeoutError(f"the cueing manager on port {control_port} did not connect")
-
-
 def summary(folder: pathlib.Path) -> dict:
     return json.loads((folder / "summary.json").read_text())
+
+
+def csv_rows(path: pathlib.Path) -> list[dict]:
+    """The rows of a CSV file with a header, as dicts of strings."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))

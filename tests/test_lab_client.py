@@ -1,17 +1,10 @@
 """The lab's C++ client (re-written from the protocol notes: tests/lab_client.py) connects to
 `sp7 serve-twin`, streams after its grace period, and is taken home when it stops."""
 
-import csv
-
 import numpy as np
 
 from lab_client import GRACE_TICKS, LabClient, capture_like_pose
-from live_processes import LOOPBACK, free_ports, sp7_process, stop, summary
-
-
-def _rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+from live_processes import LOOPBACK, csv_rows, free_ports, sp7_process, stop, summary
 
 
 def test_the_lab_client_connects_streams_and_is_sent_home(tmp_path):
@@ -42,7 +35,7 @@ def test_the_lab_client_connects_streams_and_is_sent_home(tmp_path):
     first_target = sent[0][0]
     session_start = next(s[0] for s in client.sent if s[2] == "ALIVE")
     assert first_target - session_start > 0.9 * GRACE_TICKS * 0.016667 - 0.5
-    received = _rows(out / "targets.csv")
+    received = csv_rows(out / "targets.csv")
     assert len(received) == len(sent) > 100
     assert {int(r["packet_id"]) for r in received} == {s[1] for s in sent}
     assert all(r["outcome"] in ("executed", "clamped") for r in received)
@@ -50,7 +43,7 @@ def test_the_lab_client_connects_streams_and_is_sent_home(tmp_path):
     assert s["true_pose_inside_box"]
     # After its RESET the client stops ALIVE: the watchdog ends the session, and the DISC
     # that follows is the one datagram refused (stale payloads in ALIVE/RESET are ignored).
-    events = _rows(out / "events.csv")
+    events = csv_rows(out / "events.csv")
     rejected = [e["detail"] for e in events if e["kind"] == "rejected"]
     assert s["session"]["rejected"] == 1 and rejected[0].startswith("DISCONNECT from")
     assert any(e["kind"] == "disconnected" and "watchdog" in e["detail"] for e in events)

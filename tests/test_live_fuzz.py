@@ -2,7 +2,6 @@
 crash, every datagram counted as accepted or rejected with a reason, the server still
 answers a CONNECT within 100 ms afterwards, no pose outside the box."""
 
-import csv
 import socket
 import struct
 import time
@@ -11,12 +10,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from live_processes import LOOPBACK, free_ports, sp7_process, stop, summary, udp_socket
+from live_processes import (LOOPBACK, csv_rows, free_ports, sp7_process, stop, summary,
+                            udp_socket)
 from sp7_drake.live.plugin import CONTROL_WORDS, PLUGIN_FLOATS
 from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, ReplyCode,
                                      decode_frame, encode_frame)
-from sp7_drake.mca.params import box_si
-from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.mca.params import box_bounds
 from sp7_drake.twin.pipeline import load_pipeline_parts
 
 BATCHES = 100          # x BATCH datagrams = 10^5 per listener
@@ -24,9 +23,7 @@ BATCH = 1000
 TEMPLATES = 20         # hypothesis draws these per batch; expand() mutates them to BATCH
 BURST = 100            # sent back to back, then a probe waits for the listener to catch up
 PARTS = load_pipeline_parts()
-BOX = box_si(PARTS.mca.workspace)
-LOWER = np.array([BOX[a][0] for a in POSE_AXES])
-UPPER = np.array([BOX[a][1] for a in POSE_AXES])
+LOWER, UPPER = box_bounds(PARTS.mca.workspace)
 
 
 def _mutated(valid: st.SearchStrategy) -> st.SearchStrategy:
@@ -124,11 +121,6 @@ def _probe_connect(probe, port, sent, timeout=60.0) -> float:
             return latency
 
 
-def _rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
 def test_the_controller_twin_survives_random_datagrams(tmp_path):
     (port,) = free_ports(1)
     out = tmp_path / "server"
@@ -173,7 +165,7 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     # probes sent while the server was starting, the answered one and perhaps some before).
     assert 2 <= s["datagrams"] - sent["fuzz"] - sent["probe"] <= sent["startup"]
     assert s["session"]["accepted"] + s["session"]["rejected"] == s["datagrams"]
-    events = _rows(out / "events.csv")
+    events = csv_rows(out / "events.csv")
     rejected = [e for e in events if e["kind"] == "rejected"]
     assert len(rejected) == s["session"]["rejected"] and all(e["detail"] for e in rejected)
     assert s["targets_executed"] > 1000
@@ -269,7 +261,7 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
     resampled = summary(out)["resampler"]["accepted"]
     assert s["plugin_invalid"] + s["plugin_stale"] + s["plugin_ignored"] + resampled == \
         s["plugin_datagrams"]
-    events = _rows(out / "events.csv")
+    events = csv_rows(out / "events.csv")
     assert sum(e["kind"] == "rejected" for e in events) == \
         s["plugin_invalid"] + s["control_invalid"] + s["controller_invalid"]
     assert resampled > 500 and s["sessions"] >= 5 and len(targets) > 100

@@ -1,19 +1,17 @@
 """End to end on loopback: a plugin emulator -> `sp7 cue` -> `sp7 serve-twin`, against the
 offline twin on the same input; the session as the protocol says; input loss washes out."""
 
-import csv
 import math
 import time
 
 import numpy as np
 import pytest
 
-from live_processes import (LOOPBACK, control, free_ports, sp7_process, stop, summary,
-                            udp_socket, wait_for_controller, wait_for_motion_data)
+from live_processes import (LOOPBACK, control, csv_rows, free_ports, sp7_process, stop,
+                            summary, udp_socket, wait_for_controller, wait_for_motion_data)
 from sp7_drake.live.compare import agreement, ideal_mca_input
 from sp7_drake.live.emulator import plugin_datagrams, send_paced
-from sp7_drake.mca.params import box_si, neutral_pose
-from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.mca.params import box_bounds, neutral_pose
 from sp7_drake.motion.scenarios import make_scenario
 from sp7_drake.twin.pipeline import load_pipeline_parts
 from sp7_drake.twin.simulate import simulate_twin
@@ -21,11 +19,6 @@ from sp7_drake.twin.simulate import simulate_twin
 PARTS = load_pipeline_parts()
 FS = PARTS.mca.sample_rate_hz
 TAIL_S = 8.0
-
-
-def _rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
 
 
 @pytest.fixture(scope="module")
@@ -86,25 +79,25 @@ def test_the_session_runs_as_the_protocol_says(loopback_run):
     assert counts["alive_sent"] >= 10 and counts["reset_sent"] >= 1
     assert counts["motion_data"] > 0
     # Every target the manager sent reached the controller and was executed or clamped.
-    sent = [r for r in _rows(out / "cue" / "sent.csv") if r["command"] == "EE_TARGETS"]
-    received = _rows(out / "server" / "targets.csv")
+    sent = [r for r in csv_rows(out / "cue" / "sent.csv") if r["command"] == "EE_TARGETS"]
+    received = csv_rows(out / "server" / "targets.csv")
     assert len(sent) == counts["targets_sent"] == len(received)
     assert {r["packet_id"] for r in sent} == {r["packet_id"] for r in received}
     assert all(r["outcome"] in ("executed", "clamped") for r in received)
     assert server["session"]["rejected"] == 0
     assert server["true_pose_inside_box"]
     # The lab's order: CONNECT first, then ALIVEs and targets, RESET, DISCONNECT last.
-    commands = [r["command"] for r in _rows(out / "cue" / "sent.csv")]
+    commands = [r["command"] for r in csv_rows(out / "cue" / "sent.csv")]
     assert commands[0] == "CONNECT" and commands[-1] == "DISCONNECT"
     assert "RESET" in commands[commands.index("EE_TARGETS"):]
-    kinds = [r["kind"] for r in _rows(out / "server" / "events.csv")]
+    kinds = [r["kind"] for r in csv_rows(out / "server" / "events.csv")]
     assert kinds[0] == "connected" and "home" in kinds and "disconnected" in kinds
 
 
 def test_input_loss_washes_out_to_neutral_within_the_limits(loopback_run):
     out, _, _ = loopback_run
     reference = np.loadtxt(out / "cue" / "reference.csv", delimiter=",", skiprows=1)
-    events = _rows(out / "cue" / "events.csv")
+    events = csv_rows(out / "cue" / "events.csv")
     washout = next(float(r["t"]) for r in events if r["kind"] == "washout")
     ended = next(float(r["t"]) for r in events if r["detail"].startswith("END SESSION"))
     assert ended > washout
@@ -116,8 +109,6 @@ def test_input_loss_washes_out_to_neutral_within_the_limits(loopback_run):
     rate = np.diff(tilt, axis=0) / (1.0 / FS)
     assert np.abs(rate).max() <= 3.0 + 1e-6
     poses = np.array([[float(r[f"v{i}"]) for i in range(6)]
-                      for r in _rows(out / "cue" / "sent.csv") if r["command"] == "EE_TARGETS"])
-    box = box_si(PARTS.mca.workspace)
-    lower = np.array([box[a][0] for a in POSE_AXES])
-    upper = np.array([box[a][1] for a in POSE_AXES])
+                      for r in csv_rows(out / "cue" / "sent.csv") if r["command"] == "EE_TARGETS"])
+    lower, upper = box_bounds(PARTS.mca.workspace)
     assert np.all(poses >= lower) and np.all(poses <= upper)

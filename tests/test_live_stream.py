@@ -2,18 +2,16 @@
 manager: what it sends stays smooth and inside the limits (the manager's own code, driven by
 a simulated clock instead of its sockets' loop)."""
 
-import csv
-import math
-
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import examples
+from live_processes import csv_rows
 from sp7_drake.live.cue import CueManager, CueOptions, Link
 from sp7_drake.live.emulator import plugin_datagrams
-from sp7_drake.mca.params import box_si, envelope_si
-from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.live.protocol import Command, CommandReply, ReplyCode, encode_frame
+from sp7_drake.mca.params import box_bounds, envelope_si
 from sp7_drake.motion.scenarios import make_scenario
 from sp7_drake.twin.pipeline import load_pipeline_parts
 
@@ -22,12 +20,15 @@ FS = PARTS.mca.sample_rate_hz
 MOTION = make_scenario("lane_change", FS).values[: int(6 * FS)]
 DATAGRAMS = plugin_datagrams(MOTION, FS)
 SPEED, ACCELERATION = (np.array(v) for v in envelope_si(PARTS.commanded_mca.envelope))
-BOX = box_si(PARTS.mca.workspace)
+LOWER, UPPER = box_bounds(PARTS.mca.workspace)
+
+
+START = 1000.0    # the fake clock's reading when the manager starts [s]
 
 
 class FakeClock:
     def __init__(self):
-        self.t = 1000.0
+        self.t = START
 
     def __call__(self):
         return self.t
@@ -52,34 +53,34 @@ def test_a_disturbed_stream_gives_smooth_targets_inside_the_limits(
     arrivals.sort(key=lambda a: a[0])
     out = tmp_path_factory.mktemp("stream")
     clock = FakeClock()
+    # The controller endpoint is loopback's discard port: the connection is answered here.
     manager = CueManager(PARTS.commanded_mca, PARTS.mca, CueOptions(
         listen=("127.0.0.1", 0), control=("127.0.0.1", 0), controller=("127.0.0.1", 9),
         grace_ticks=0), out, PARTS.geometry, clock=clock)
     try:
-        manager._start = clock()
-        manager.link, manager.started = Link.CONNECTED, True
-        manager.next_alive = math.inf
-        manager._send_controller = _recorder(manager)
+        manager.start_clock()
+        manager.connect()
+        manager.tick(0.0)                  # sends CONNECT
+        reply = CommandReply(Command.CONNECT, int(ReplyCode.OK)).payload()
+        manager.controller_datagram(encode_frame(manager.connect_id, Command.CMD_REPLY, reply),
+                                    ("127.0.0.1", 9))
+        assert manager.link == Link.CONNECTED and manager.started
         dt = 1.0 / FS
         i = 0
-        for tick in range(int(8.0 * FS)):
+        for tick in range(1, int(8.0 * FS)):
             now = tick * dt
             while i < len(arrivals) and arrivals[i][0] <= now:
-                clock.t = manager._start + arrivals[i][0]
-                manager._plugin(arrivals[i][1], ("127.0.0.1", 1))
+                clock.t = START + arrivals[i][0]
+                manager.plugin_datagram(arrivals[i][1], ("127.0.0.1", 1))
                 i += 1
-            clock.t = manager._start + now
+            clock.t = START + now
             manager.tick(now)
     finally:
-        for sock in (manager.plugin_sock, manager.control_sock, manager.controller_sock):
-            sock.close()
-        for stream in (manager._sent, manager._reference, manager._events):
-            stream.close()
-    targets = np.array(manager.sent_targets)
+        manager.close()
+    targets = np.array([[float(r[f"v{i}"]) for i in range(12)]
+                        for r in csv_rows(out / "sent.csv") if r["command"] == "EE_TARGETS"])
     assert len(targets) > 4.0 * FS
-    lower = np.array([BOX[a][0] for a in POSE_AXES])
-    upper = np.array([BOX[a][1] for a in POSE_AXES])
-    assert np.all(targets[:, :6] >= lower) and np.all(targets[:, :6] <= upper)
+    assert np.all(targets[:, :6] >= LOWER) and np.all(targets[:, :6] <= UPPER)
     # Smooth: per tick the pose moves at most the envelope's speed, its rate changes at most
     # by the envelope's acceleration (Q16.16 adds at most one LSB per value).
     lsb = 2.0 / 65536
@@ -88,24 +89,9 @@ def test_a_disturbed_stream_gives_smooth_targets_inside_the_limits(
     rate = np.diff(targets[:, :6], axis=0) / dt
     assert np.all(np.abs(np.diff(rate, axis=0)) <= ACCELERATION * dt + 2 * lsb / dt)
     # The tilt the MCA commands keeps to the perception thresholds.
-    with open(out / "reference.csv") as f:
-        tilt = np.degrees(np.array([[float(r["tilt_roll"]), float(r["tilt_pitch"])]
-                                    for r in csv.DictReader(f)]))
+    tilt = np.degrees(np.array([[float(r["tilt_roll"]), float(r["tilt_pitch"])]
+                                for r in csv_rows(out / "reference.csv")]))
     tilt_rate = np.diff(tilt, axis=0) / dt
     assert np.abs(tilt_rate).max() <= 3.0 + 1e-6
     assert np.abs(np.diff(tilt_rate, axis=0) / dt).max() <= 0.3 + 1e-6
 
-
-def _recorder(manager):
-    """Replace the manager's sending with a record of the EE targets' wire values."""
-    from sp7_drake.live.protocol import Command, EeTargets
-
-    manager.sent_targets = []
-    original = manager._send_controller
-
-    def record(command, payload=b"", values=()):
-        if command == Command.EE_TARGETS:
-            target = EeTargets.from_payload(payload)
-            manager.sent_targets.append(target.positions + target.velocities)
-        return original(command, payload, values)
-    return record

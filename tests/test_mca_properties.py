@@ -12,23 +12,19 @@ from hypothesis import strategies as st
 
 from conftest import examples, mca_params, vehicle_motion
 from sp7_drake.mca.batch import run_batch
-from sp7_drake.mca.params import ClassicalMcaParams, box_si, neutral_position_m
+from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, neutral_position_m
 from sp7_drake.mca.simulate import simulate_mca
-from sp7_drake.mca.summary import POSE_AXES, tilt_rates
+from sp7_drake.mca.summary import tilt_rates
 from sp7_drake.mca.washout import washout_time_bound
 from sp7_drake.motion.signal import rest_motion
 
 PARAMS = ClassicalMcaParams()
-BOX = box_si(PARAMS.workspace)
-LOWER = np.array([BOX[a][0] for a in POSE_AXES])
-UPPER = np.array([BOX[a][1] for a in POSE_AXES])
+LOWER, UPPER = box_bounds(PARAMS.workspace)
 WASHOUT_S = washout_time_bound(PARAMS)
 
 
 def assert_inside_workspace(reference, params=PARAMS):
-    box = box_si(params.workspace)
-    lower = np.array([box[a][0] for a in POSE_AXES])
-    upper = np.array([box[a][1] for a in POSE_AXES])
+    lower, upper = box_bounds(params.workspace)
     assert np.all(np.isfinite(reference))
     pose = reference[..., 0:6]
     assert np.all(pose >= lower), (pose.min(axis=tuple(range(pose.ndim - 1))), lower)

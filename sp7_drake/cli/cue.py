@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import pathlib
 import sys
 
 from sp7_drake.cli.errors import ArgumentError
-from sp7_drake.cli.serve_twin import _positive, stop_on_signals
+from sp7_drake.cli.service import check_in_range, stop_on_signals
 
 _EPILOG = """\
 input (UDP --listen): the lab's game-plugin datagram, 12 to 19 little-endian float32 (the
@@ -88,8 +87,8 @@ def run(args) -> int:
                  for name in ("listen", "control", "controller")}
     if endpoints["listen"] == endpoints["control"]:
         raise ArgumentError("--listen and --control must differ")
-    _positive(args.duration, "--duration", high=7 * 24 * 3600.0)
-    _positive(args.input_timeout, "--input-timeout", high=60.0)
+    check_in_range(args.duration, "--duration", high=7 * 24 * 3600.0)
+    check_in_range(args.input_timeout, "--input-timeout", high=60.0)
     if not 0 <= args.grace <= 100_000:
         raise ArgumentError(f"--grace must lie in [0, 100000], got {args.grace}")
     check_output_folder(args.out, "cue", args.force)

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import dataclasses
-import math
 import pathlib
-import signal
 import sys
 
 from sp7_drake.cli.errors import ArgumentError
+from sp7_drake.cli.service import check_in_range, stop_on_signals
 
 _EPILOG = """\
 protocol (docs/sp7_protocol.md): 190-byte little-endian frames, magic 0x41545353.
@@ -64,27 +62,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
-def _positive(value, option, low=0.0, high=math.inf):
-    if value is not None and not (math.isfinite(value) and low < value <= high):
-        raise ArgumentError(f"{option} must lie in ({low:g}, {high:g}], got {value!r}")
-
-
-@contextlib.contextmanager
-def stop_on_signals():
-    """Yield stop(): true once SIGINT or SIGTERM arrived (the handlers are restored after)."""
-    flag = {"stop": False}
-
-    def handler(_signum, _frame):
-        flag["stop"] = True
-
-    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield lambda: flag["stop"]
-    finally:
-        for s, h in previous.items():
-            signal.signal(s, h)
-
-
 def run(args) -> int:
     from sp7_drake.live.serve import ServeOptions, TwinServer, write_summary
     from sp7_drake.live.udp import is_loopback, parse_endpoint
@@ -92,9 +69,9 @@ def run(args) -> int:
     from sp7_drake.twin.pipeline import load_pipeline_parts
 
     bind = parse_endpoint(args.bind, "--bind")
-    _positive(args.duration, "--duration", high=7 * 24 * 3600.0)
-    _positive(args.watchdog, "--watchdog", high=3600.0)
-    _positive(args.time_step, "--time-step", MIN_STEP_S - 1e-12, MAX_STEP_S)
+    check_in_range(args.duration, "--duration", high=7 * 24 * 3600.0)
+    check_in_range(args.watchdog, "--watchdog", high=3600.0)
+    check_in_range(args.time_step, "--time-step", MIN_STEP_S - 1e-12, MAX_STEP_S)
     check_output_folder(args.out, "serve-twin", args.force)
     parts = load_pipeline_parts(args.diagram)
     if parts.config.pipeline != "full":

@@ -26,7 +26,7 @@ from sp7_drake.config import Problem
 from sp7_drake.drives.joint_drives import drive_arrays, set_reflected_inertia
 from sp7_drake.drives.params import ActuatorParams
 from sp7_drake.mca.params import (
-    ROTATION_AXES, TRANSLATION_AXES, ClassicalMcaParams, box_si, envelope_si, neutral_pose)
+    POSE_AXES, ClassicalMcaParams, box_si, envelope_si, neutral_pose)
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.kinematics import REACHABLE, inverse_kinematics
 from sp7_drake.mechanism.plant import PlantOptions
@@ -34,7 +34,6 @@ from sp7_drake.mechanism.plant import PlantOptions
 DEMAND_SHARE = 0.75
 """Largest share of a drive's torque and speed limits the envelope may ask for [-]."""
 _STEP = 1e-6  # finite-difference step of the task pose [m, rad]
-POSE_AXES = TRANSLATION_AXES + ROTATION_AXES
 
 
 @dataclasses.dataclass(frozen=True)

@@ -17,8 +17,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from sp7_drake.live.follower import TargetFollower, follower_limits, goal_vector
 from sp7_drake.live.protocol import ZERO_POSE
-from sp7_drake.mca.params import box_si, envelope_si
-from sp7_drake.mca.summary import POSE_AXES
+from sp7_drake.mca.params import box_bounds, envelope_si
 from sp7_drake.twin.builder import AddTwinViewers, MakeSp7Twin
 from sp7_drake.twin.pipeline import PipelineParts
 from sp7_drake.twin.poses import task_poses_from_states
@@ -43,11 +42,6 @@ class TwinStatus:
     drive_flags: np.ndarray        # (7) saturation flags per drive
 
 
-def box_arrays(mca_params) -> tuple[np.ndarray, np.ndarray]:
-    box = box_si(mca_params.workspace)
-    return (np.array([box[a][0] for a in POSE_AXES]), np.array([box[a][1] for a in POSE_AXES]))
-
-
 class ControllerTwin:
     """Build once, then `set_goal` when a target is executed and `advance_to` the clock."""
 
@@ -55,7 +49,7 @@ class ControllerTwin:
                  meshcat=None):
         self.parts = parts
         commanded = parts.commanded_mca
-        lower, upper = box_arrays(commanded)
+        lower, upper = box_bounds(commanded.workspace)
         speed, acceleration = envelope_si(commanded.envelope)
         self.twin = MakeSp7Twin(None, parts.geometry, parts.actuators, parts.plant_options,
                                 parts.sensors, parts.config.seed, command_rate_hz)

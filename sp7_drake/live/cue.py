@@ -43,7 +43,7 @@ from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameErro
 from sp7_drake.live.resampler import PluginResampler
 from sp7_drake.live.udp import bound_socket, drain, send
 from sp7_drake.mca.builder import MakeClassicalMca
-from sp7_drake.mca.params import ClassicalMcaParams, box_si, envelope_si, neutral_pose
+from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, envelope_si, neutral_pose
 from sp7_drake.mca.summary import POSE_AXES
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.kinematics import inverse_kinematics
@@ -115,14 +115,10 @@ class CueManager:
         self.dt = 1.0 / params.sample_rate_hz
         self.mca = LiveMca(params)
         self.neutral = np.array(neutral_pose(params))
-        box = box_si(params.workspace)
-        lower = np.array([box[a][0] for a in POSE_AXES])
-        upper = np.array([box[a][1] for a in POSE_AXES])
+        lower, upper = box_bounds(params.workspace)
         speed, acceleration = envelope_si(params.envelope)
         self._limits = follower_limits(speed, acceleration, lower, upper, self.dt)
-        outer = box_si(prescribed.workspace)
-        self._lower = np.array([outer[a][0] for a in POSE_AXES])
-        self._upper = np.array([outer[a][1] for a in POSE_AXES])
+        self._lower, self._upper = box_bounds(prescribed.workspace)
         self._legs = leg_vectors(geometry or Sp7Geometry())
         self.plugin_sock = bound_socket(options.listen, "--listen")
         self.control_sock = bound_socket(options.control, "--control")
@@ -210,7 +206,8 @@ class CueManager:
         self.started = False
         self._end_session("disconnect", reset=False)
 
-    def _controller_datagram(self, data: bytes, source) -> None:
+    def controller_datagram(self, data: bytes, source) -> None:
+        """One datagram from the controller (CMD_REPLY, MOTION_DATA)."""
         self.counts["controller_datagrams"] += 1
         try:
             frame = decode_frame(data)
@@ -283,7 +280,8 @@ class CueManager:
             send(self.control_sock, reply, source)
 
     # --- the plugin stream -----------------------------------------------------------
-    def _plugin(self, data: bytes, source) -> None:
+    def plugin_datagram(self, data: bytes, source) -> None:
+        """One datagram from the game plugin, received at self.now()."""
         self.counts["plugin_datagrams"] += 1
         try:
             sample = decode_plugin(data)
@@ -401,14 +399,13 @@ class CueManager:
     # --- the loop --------------------------------------------------------------------
     def run(self, stop=lambda: False) -> dict:
         gc.freeze()   # as serve.py: the collector's passes skip what was built
-        self._start = self.clock()
-        self.started_monotonic = self._start
+        self.start_clock()
         if not self.options.wait_for_control:
             self.connect()
         next_tick = 0.0
         sockets = [self.plugin_sock, self.control_sock, self.controller_sock]
-        handlers = {self.plugin_sock: self._plugin, self.control_sock: self._control,
-                    self.controller_sock: self._controller_datagram}
+        handlers = {self.plugin_sock: self.plugin_datagram, self.control_sock: self._control,
+                    self.controller_sock: self.controller_datagram}
         try:
             while not stop() and not self.quit:
                 now = self.now()
@@ -434,11 +431,20 @@ class CueManager:
             if self.link == Link.CONNECTED:
                 self._end_session("the manager stops", reset=True)
                 self.disconnect()
-            for sock in sockets:
-                sock.close()
-            for stream in (self._sent, self._reference, self._events):
-                stream.close()
+            self.close()
         return self.summary()
+
+    def start_clock(self) -> None:
+        """Time 0 of now(), tick() and the logs is the clock's present reading."""
+        self._start = self.clock()
+        self.started_monotonic = self._start
+
+    def close(self) -> None:
+        """Close the sockets and finish the logs (sent.csv, reference.csv, events.csv)."""
+        for sock in (self.plugin_sock, self.control_sock, self.controller_sock):
+            sock.close()
+        for stream in (self._sent, self._reference, self._events):
+            stream.close()
 
     def summary(self) -> dict:
         return json_safe({

@@ -23,15 +23,14 @@ import time
 
 import numpy as np
 
-from sp7_drake.live.controller_twin import ControllerTwin, TwinStatus, box_arrays
+from sp7_drake.live.controller_twin import ControllerTwin, TwinStatus
 from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
 from sp7_drake.live.protocol import (Command, ControllerState, FrameError, MotionData,
-                                     MotionState, ZERO_POSE, decode_frame, encode_frame,
-                                     from_q16)
+                                     MotionState, ZERO_POSE, encode_frame, from_q16)
 from sp7_drake.live.session import (WATCHDOG_S, ControllerSession, Event, Home, JointTarget,
                                     Reply, SessionLimits, Target)
 from sp7_drake.live.udp import bound_socket, drain, send
-from sp7_drake.mca.params import envelope_si
+from sp7_drake.mca.params import box_bounds, envelope_si
 from sp7_drake.mca.summary import POSE_AXES
 from sp7_drake.mechanism.geometry import leg_vectors
 from sp7_drake.mechanism.kinematics import forward_kinematics
@@ -67,14 +66,14 @@ class TwinServer:
         self.parts = parts
         self.clock = clock
         self.twin = ControllerTwin(parts, options.command_rate_hz, meshcat)
-        lower, upper = box_arrays(parts.commanded_mca)
+        lower, upper = box_bounds(parts.commanded_mca.workspace)
         speed, _ = envelope_si(parts.commanded_mca.envelope)
         self.session = ControllerSession(
             SessionLimits(tuple(lower), tuple(upper), tuple(speed)), options.watchdog_s)
         self._legs = leg_vectors(parts.geometry)
         # Compile the forward kinematics now, not at the first JOINT_TARGETS of a session.
         forward_kinematics(self._legs, np.zeros((1, 7)), np.array(ZERO_POSE))
-        self._box = box_arrays(parts.mca)   # the prescribed box, judged on the true pose
+        self._box = box_bounds(parts.mca.workspace)   # the prescribed box, judged on the true pose
         self.sock = bound_socket(options.bind, "--bind")
         self.out = out
         self._platform = CsvStream(out / "platform.csv", ("t",) + POSE_AXES)
@@ -119,7 +118,7 @@ class TwinServer:
             elif isinstance(action, Home):
                 self.counts["home_requests"] += 1
                 self._go_home(now)
-        self._log_target(data, source, now, actions, first_event)
+        self._log_target(source, now, actions, first_event)
         self._flush_events()
 
     def _joint_target(self, action: JointTarget, data, source, now) -> None:
@@ -154,12 +153,9 @@ class TwinServer:
         self._goal = np.array(ZERO_POSE)
         self.twin.set_goal(ZERO_POSE, np.zeros(6), now)
 
-    def _log_target(self, data, source, now, actions, first_event) -> None:
-        try:
-            frame = decode_frame(data)
-        except FrameError:
-            return
-        if frame.command not in (Command.EE_TARGETS, Command.JOINT_TARGETS):
+    def _log_target(self, source, now, actions, first_event) -> None:
+        frame = self.session.last_frame
+        if frame is None or frame.command not in (Command.EE_TARGETS, Command.JOINT_TARGETS):
             return
         executed = any(isinstance(a, (Target, JointTarget)) for a in actions)
         clamped = any(e.kind == "clamped" for e in self.session.events[first_event:])

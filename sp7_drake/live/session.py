@@ -18,7 +18,7 @@ import dataclasses
 
 import numpy as np
 
-from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameError,
+from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, Frame, FrameError,
                                      JointTargets, ReplyCode, ZERO_POSE, decode_frame,
                                      encode_frame)
 
@@ -90,6 +90,7 @@ class ControllerSession:
         self.last_heard: float | None = None
         self.events: list[Event] = []
         self.counts = {"accepted": 0, "rejected": 0}
+        self.last_frame: Frame | None = None    # the last datagram received, if it decoded
         self._last_target: tuple[np.ndarray, float] | None = None
 
     def _event(self, now, kind, detail, source=None):
@@ -101,10 +102,12 @@ class ControllerSession:
         return []
 
     def receive(self, data: bytes, source: tuple, now: float) -> list:
+        self.last_frame = None
         try:
             frame = decode_frame(data)
         except FrameError as e:
             return self._reject(now, str(e), source)
+        self.last_frame = frame
         command = Command(frame.command)
         if command in (Command.CMD_REPLY, Command.MOTION_DATA):
             return self._reject(now, f"{command.name} is sent by the controller, not to it",

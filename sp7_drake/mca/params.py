@@ -17,11 +17,14 @@ z up).
 import dataclasses
 import math
 
+import numpy as np
+
 SCALING_MODES = ("linear", "knee")
 TRANSLATION_AXES = ("surge", "sway", "heave")
 ROTATION_AXES = ("roll", "pitch", "yaw")
 TILT_AXES = ("roll", "pitch")
 INPUT_AXES = TRANSLATION_AXES + ROTATION_AXES
+POSE_AXES = TRANSLATION_AXES + ROTATION_AXES   # a platform pose: x, y, z, roll, pitch, yaw
 
 
 @dataclasses.dataclass
@@ -246,6 +249,13 @@ def box_si(box: WorkspaceBox) -> dict[str, tuple[float, float]]:
         lo, hi = getattr(box, f"{axis}_deg")
         out[axis] = (math.radians(lo), math.radians(hi))
     return out
+
+
+def box_bounds(box: WorkspaceBox) -> tuple[np.ndarray, np.ndarray]:
+    """The workspace box as (lower (6), upper (6)) in POSE_AXES order [m, rad]."""
+    si = box_si(box)
+    return (np.array([si[axis][0] for axis in POSE_AXES]),
+            np.array([si[axis][1] for axis in POSE_AXES]))
 
 
 def neutral_position_m(params: ClassicalMcaParams) -> tuple[float, float, float]:

@@ -7,9 +7,7 @@ import math
 import numpy as np
 
 from sp7_drake.mca.params import (
-    ROTATION_AXES, TILT_AXES, TRANSLATION_AXES, ClassicalMcaParams, box_si, neutral_pose)
-
-POSE_AXES = TRANSLATION_AXES + ROTATION_AXES
+    POSE_AXES, TILT_AXES, ClassicalMcaParams, box_si, neutral_pose)
 
 
 def workspace_use(params: ClassicalMcaParams, pose: np.ndarray) -> np.ndarray:
