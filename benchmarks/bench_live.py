@@ -10,6 +10,8 @@ every 10 s and accounts for every target.
 
     .venv/bin/python benchmarks/bench_live.py [--seconds 30] [--steps 0.001 0.002]
     .venv/bin/python benchmarks/bench_live.py --soak 600 [--steps 0.002]
+    (--keep DIR keeps the outputs: events.csv logs each late period; --realtime runs
+    serve-twin at SCHED_FIFO priority)
 
 Targets: deadline misses < 0.1 % of steps; no growth in memory; every target accounted for.
 """
@@ -67,13 +69,13 @@ def _stream(seconds, fs):
     return motion, plugin_datagrams(motion, fs)
 
 
-def run_once(step, seconds, out, soak=False):
+def run_once(step, seconds, out, soak=False, realtime=False):
     parts = load_pipeline_parts()
     fs = parts.mca.sample_rate_hz
     motion, datagrams = _stream(seconds, fs)
     controller, listen, control = free_ports(3)
     server = _sp7("serve-twin", "--bind", f"{LOOPBACK}:{controller}", "--time-step", step,
-                  "--out", out / "server")
+                  "--out", out / "server", *(["--realtime"] if realtime else []))
     cue = None
     memory = []
     try:
@@ -139,12 +141,19 @@ def main():
     parser.add_argument("--seconds", type=float, default=30.0)
     parser.add_argument("--steps", type=float, nargs="+", default=[0.001, 0.002])
     parser.add_argument("--soak", type=float, metavar="S")
+    parser.add_argument("--realtime", action="store_true",
+                        help="serve-twin at real-time priority (needs root or CAP_SYS_NICE)")
+    parser.add_argument("--keep", type=pathlib.Path, metavar="DIR",
+                        help="keep both programs' outputs in DIR/step_<ms>/{server,cue}")
     args = parser.parse_args()
-    print(f"machine: {platform.node()}, {os.cpu_count()} cores")
+    print(f"machine: {platform.node()}, {os.cpu_count()} cores; serve-twin "
+          f"{'at real-time priority' if args.realtime else 'at normal priority'}")
     for step in args.steps:
         with tempfile.TemporaryDirectory() as folder:
-            r = run_once(step, args.soak or args.seconds, pathlib.Path(folder),
-                         soak=args.soak is not None)
+            out = pathlib.Path(folder) if args.keep is None else \
+                args.keep / f"step_{step * 1e3:g}"
+            r = run_once(step, args.soak or args.seconds, out, soak=args.soak is not None,
+                         realtime=args.realtime)
         d = r["server"]
         print(f"step {r['step_ms']:.0f} ms: late steps {d['late_steps']} of {d['steps']} "
               f"({100 * d['late_share']:.3f} %, worst {d['worst_lateness_ms']:.1f} ms); cue "

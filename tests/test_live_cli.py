@@ -56,3 +56,23 @@ def test_a_file_given_as_out_is_refused(tmp_path):
     result = sp7("serve-twin", "--duration", "1", "--out", tmp_path / "file", timeout=120)
     assert result.returncode == 2 and "--out" in result.stderr
     assert (tmp_path / "file").read_text() == "x"
+
+
+def test_realtime_priority_is_taken_or_refused_with_the_reason(tmp_path):
+    result = sp7("serve-twin", "--bind", "127.0.0.1:0", "--realtime", "--duration", "0.3",
+                 "--out", tmp_path / "out", timeout=300)
+    if result.returncode == 0:    # allowed here (root or CAP_SYS_NICE)
+        summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+        assert summary["scheduling"] == "SCHED_FIFO 10"
+    else:
+        assert result.returncode == 2 and "--realtime" in result.stderr
+        assert not list(tmp_path.iterdir())
+
+
+def test_a_motion_file_given_as_the_diagram_is_refused_saying_so(tmp_path):
+    motion = tmp_path / "motion.csv"
+    motion.write_text("t,ax,ay,az,wx,wy,wz\n0,0,0,0,0,0,0\n")
+    result = sp7("serve-twin", str(motion), "--duration", "1", "--out", tmp_path / "out",
+                 timeout=120)
+    assert result.returncode == 2 and "motion.csv" in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "out").exists()

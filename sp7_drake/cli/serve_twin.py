@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import dataclasses
 import pathlib
 import sys
@@ -33,6 +34,16 @@ outputs in DIR (written when the server stops: Ctrl-C, SIGTERM or --duration):
 """
 
 MIN_STEP_S, MAX_STEP_S = 2.5e-4, 5e-3
+REALTIME_PRIORITY = 10
+
+
+def _real_time_priority() -> None:
+    """SCHED_FIFO at REALTIME_PRIORITY for this process, or ArgumentError saying why not."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(REALTIME_PRIORITY))
+    except (AttributeError, OSError) as e:
+        raise ArgumentError(f"--realtime: real-time scheduling is not allowed here ({e}); it "
+                            "needs root or CAP_SYS_NICE") from None
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -56,6 +67,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--time-step", type=float, metavar="S",
                    help=f"plant step [s] instead of the pipeline's ({MIN_STEP_S:g}-{MAX_STEP_S:g})")
     p.add_argument("--meshcat", action="store_true", help="serve a live 3-D view (URL printed)")
+    p.add_argument("--realtime", action="store_true",
+                   help=f"run at real-time priority (SCHED_FIFO {REALTIME_PRIORITY}; needs root "
+                        "or CAP_SYS_NICE), as a controller does: the plant's steps then do "
+                        "not wait behind other processes")
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     p.add_argument("--force", action="store_true",
                    help="replace the contents of a non-empty --out that another command wrote")
@@ -73,6 +88,8 @@ def run(args) -> int:
     check_in_range(args.watchdog, "--watchdog", high=3600.0)
     check_in_range(args.time_step, "--time-step", MIN_STEP_S - 1e-12, MAX_STEP_S)
     check_output_folder(args.out, "serve-twin", args.force)
+    if args.realtime:
+        _real_time_priority()
     parts = load_pipeline_parts(args.diagram)
     if parts.config.pipeline != "full":
         raise ArgumentError(f"{args.diagram}: serve-twin needs the full twin's description "
@@ -88,7 +105,9 @@ def run(args) -> int:
     if args.meshcat:
         from pydrake.geometry import StartMeshcat
         meshcat = StartMeshcat()
-    options = ServeOptions(bind=bind, duration_s=args.duration, watchdog_s=args.watchdog)
+    options = ServeOptions(bind=bind, duration_s=args.duration, watchdog_s=args.watchdog,
+                           scheduling=f"SCHED_FIFO {REALTIME_PRIORITY}" if args.realtime
+                           else "normal")
     with staged_output(args.out, "serve-twin") as stage:
         server = TwinServer(parts, options, stage, meshcat)
         print(f"serving the SP7 controller protocol on {bind[0]}:{bind[1]} "

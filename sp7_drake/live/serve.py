@@ -7,7 +7,7 @@ limits, home on RESET/HALT/ZERO/DISCONNECT and the watchdog), advance the twin o
 period (sp7_drake.live.controller_twin), stream MOTION_DATA to the connected client every
 MOTION_PERIOD_S and log. The deadline monitor: the command period ending at simulated time
 T may be computed from wall time T on (the clock runs from the server's start) and is due
-by T + period; a later finish counts its plant steps as late.
+by T + period; a later finish counts its plant steps as late and is logged as an event.
 """
 
 from __future__ import annotations
@@ -55,6 +55,7 @@ class ServeOptions:
     watchdog_s: float = WATCHDOG_S
     log_rate_hz: float = 125.0
     command_rate_hz: float = 250.0
+    scheduling: str = "normal"          # what the process runs at (reported in the summary)
 
 
 class TwinServer:
@@ -248,6 +249,9 @@ class TwinServer:
                 if lateness > 0:
                     self.late_steps += steps_per_period
                     self.worst_lateness_s = max(self.worst_lateness_s, lateness)
+                    self.session.events.append(Event(done, "late", (
+                        f"the period ending at {next_sim:.4f} s finished "
+                        f"{1e3 * lateness:.2f} ms after its deadline")))
                 status = None
                 while next_log <= next_sim + 1e-9:
                     status = status or self.twin.status()
@@ -283,6 +287,7 @@ class TwinServer:
             "plant_step_s": self.parts.plant_options.time_step_s,
             "loop_model": self.parts.plant_options.loop_model,
             "command_rate_hz": self.options.command_rate_hz,
+            "scheduling": self.options.scheduling,
             "deadline": {"steps": self.steps, "late_steps": self.late_steps,
                          "late_share": self.late_steps / self.steps if self.steps else 0.0,
                          "worst_lateness_ms": 1e3 * self.worst_lateness_s},
