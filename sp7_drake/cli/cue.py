@@ -57,10 +57,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--input-timeout", type=float, default=0.5, metavar="S",
                    help="no valid plugin datagram for S seconds: wash out, then end the "
                         "session (default 0.5)")
+    p.add_argument("--plugin", choices=("xplane", "msfs"), default="xplane",
+                   help="the game plugin whose datagrams arrive: the lab's X-Plane plugin "
+                        "(default) or its MSFS plugin (same 19 floats, other quantities)")
     p.add_argument("--attitude", choices=("plugin", "rates"), default="plugin",
-                   help="vehicle attitude for turning the world-frame acceleration into "
-                        "specific force: the plugin's roll/pitch/heading (default) or the "
-                        "rates integrated from the first datagram's attitude")
+                   help="vehicle attitude for turning the acceleration into specific force: "
+                        "the plugin's roll/pitch/heading (default) or the rates integrated "
+                        "from the first datagram's attitude")
     p.add_argument("--wait-for-control", action="store_true",
                    help="connect on CONN and start on STRT only (the lab's manager); "
                         "default: connect and start on its own")
@@ -105,7 +108,7 @@ def run(args) -> int:
                          controller=endpoints["controller"], joint_targets=args.joint_targets,
                          grace_ticks=args.grace, input_timeout_s=args.input_timeout,
                          wait_for_control=args.wait_for_control, attitude=args.attitude,
-                         duration_s=args.duration)
+                         plugin=args.plugin, duration_s=args.duration)
     with staged_output(args.out, "cue") as stage:
         manager = CueManager(commanded, prescribed, options, stage, parts.geometry)
         print(f"cueing: plugin {args.listen}, control {args.control}, controller "

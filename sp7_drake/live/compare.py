@@ -7,17 +7,17 @@ import dataclasses
 
 import numpy as np
 
-from sp7_drake.live.plugin import attitude_rotation, decode_plugin, vehicle_motion
+from sp7_drake.live.plugin import decode_plugin, sample_attitude, vehicle_motion
 from sp7_drake.units import REST_SPECIFIC_FORCE
 
 
-def ideal_mca_input(datagrams, fs: float, tail_s: float) -> np.ndarray:
+def ideal_mca_input(datagrams, fs: float, tail_s: float, layout: str = "xplane") -> np.ndarray:
     """(K, 6) at fs [Hz] from the first datagram's time on: the plugin samples (with their
     own attitude) linearly interpolated, then tail_s of the vehicle at rest (a stream that
     stops is washed out with rest)."""
     samples = [decode_plugin(data) for _, data in datagrams]
     t = np.array([s.t for s in samples])
-    motion = np.array([vehicle_motion(s, attitude_rotation(*s.attitude_deg)) for s in samples])
+    motion = np.array([vehicle_motion(s, sample_attitude(s, layout), layout) for s in samples])
     ticks = np.arange(0.0, t[-1] - t[0] + tail_s, 1.0 / fs)
     out = np.column_stack([np.interp(ticks + t[0], t, motion[:, j]) for j in range(6)])
     out[ticks > t[-1] - t[0]] = [*REST_SPECIFIC_FORCE, 0.0, 0.0, 0.0]

@@ -22,6 +22,7 @@ exit). "ENDSESSION" goes to the last control sender when input loss ends a sessi
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import enum
 import gc
@@ -35,8 +36,8 @@ from pydrake.systems.analysis import Simulator
 
 from sp7_drake.live.follower import EnvelopeFollower, follower_limits
 from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
-from sp7_drake.live.plugin import (DatagramError, attitude_rotation, decode_control,
-                                   decode_plugin, propagate_attitude, vehicle_motion)
+from sp7_drake.live.plugin import (DatagramError, decode_control, decode_plugin,
+                                   propagate_attitude, sample_attitude, vehicle_motion)
 from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameError,
                                      JointTargets, ReplyCode, ZERO_POSE, decode_frame,
                                      encode_frame, from_q16, to_q16)
@@ -79,6 +80,7 @@ class CueOptions:
     connect_tries: int = 0              # 0: retry until connected
     wait_for_control: bool = False      # False: connect and start on its own
     attitude: str = "plugin"            # "plugin" (fields 4-6) or "rates" (integrated)
+    plugin: str = "xplane"              # the datagram's layout: "xplane" or "msfs"
     duration_s: float | None = None
     delay_s: float = 0.025
 
@@ -120,9 +122,22 @@ class CueManager:
         self._limits = follower_limits(speed, acceleration, lower, upper, self.dt)
         self._lower, self._upper = box_bounds(prescribed.workspace)
         self._legs = leg_vectors(geometry or Sp7Geometry())
-        self.plugin_sock = bound_socket(options.listen, "--listen")
-        self.control_sock = bound_socket(options.control, "--control")
-        self.controller_sock = bound_socket(("127.0.0.1", 0), "the controller link")
+        # Sockets and logs opened so far are closed if a later one cannot be opened.
+        with contextlib.ExitStack() as opened:
+            self.plugin_sock = opened.enter_context(bound_socket(options.listen, "--listen"))
+            self.control_sock = opened.enter_context(bound_socket(options.control, "--control"))
+            self.controller_sock = opened.enter_context(
+                bound_socket(("127.0.0.1", 0), "the controller link"))
+            self._sent = CsvStream(out / "sent.csv", (
+                "t", "packet_id", "command", *[f"v{i}" for i in range(14)]))
+            opened.callback(self._sent.close)
+            self._reference = CsvStream(out / "reference.csv", (
+                "t", "fx", "fy", "fz", "wx", "wy", "wz", *POSE_AXES,
+                *[f"v{a}" for a in POSE_AXES], "tilt_roll", "tilt_pitch"))
+            opened.callback(self._reference.close)
+            self._events = CsvStream(out / "events.csv", event_columns())
+            opened.callback(self._events.close)
+            self._opened = opened.pop_all()
         self.resampler = PluginResampler(options.delay_s)
         self.resampler_totals: dict[str, int] = {}
         self.link = Link.IDLE
@@ -149,12 +164,6 @@ class CueManager:
                        "alive_sent": 0, "targets_sent": 0, "reset_sent": 0,
                        "disconnect_sent": 0, "sessions": 0, "washouts": 0,
                        "late_ticks": 0, "ticks": 0, "clamped_targets": 0}
-        self._sent = CsvStream(out / "sent.csv", (
-            "t", "packet_id", "command", *[f"v{i}" for i in range(14)]))
-        self._reference = CsvStream(out / "reference.csv", (
-            "t", "fx", "fy", "fz", "wx", "wy", "wz", *POSE_AXES,
-            *[f"v{a}" for a in POSE_AXES], "tilt_roll", "tilt_pitch"))
-        self._events = CsvStream(out / "events.csv", event_columns())
         self.started_monotonic: float | None = None
         self._start = 0.0
 
@@ -293,12 +302,12 @@ class CueManager:
             self.counts["plugin_ignored"] += 1   # as the lab's manager: not started
             return
         if self.options.attitude == "plugin" or self._attitude is None:
-            self._attitude = attitude_rotation(*sample.attitude_deg)
+            self._attitude = sample_attitude(sample, self.options.plugin)
         elif self._last_plugin_t is not None and sample.t > self._last_plugin_t:
-            omega = vehicle_motion(sample, self._attitude)[3:6]
+            omega = vehicle_motion(sample, self._attitude, self.options.plugin)[3:6]
             self._attitude = propagate_attitude(self._attitude, omega,
                                                 sample.t - self._last_plugin_t)
-        motion = vehicle_motion(sample, self._attitude)
+        motion = vehicle_motion(sample, self._attitude, self.options.plugin)
         why = self.resampler.add(sample.t, motion, self.now())
         if why is not None:
             self.counts["plugin_stale"] += 1
@@ -441,10 +450,7 @@ class CueManager:
 
     def close(self) -> None:
         """Close the sockets and finish the logs (sent.csv, reference.csv, events.csv)."""
-        for sock in (self.plugin_sock, self.control_sock, self.controller_sock):
-            sock.close()
-        for stream in (self._sent, self._reference, self._events):
-            stream.close()
+        self._opened.close()
 
     def summary(self) -> dict:
         return json_safe({
@@ -454,6 +460,7 @@ class CueManager:
             "control": endpoint_text(self.options.control),
             "controller": endpoint_text(self.options.controller),
             "targets": "JOINT_TARGETS" if self.options.joint_targets else "EE_TARGETS",
+            "plugin": self.options.plugin, "attitude": self.options.attitude,
             "counts": dict(self.counts),
             "resampler": {name: self.resampler_totals.get(name, 0) + count
                           for name, count in self.resampler.counts.items()},

@@ -15,9 +15,11 @@ PLUGIN_RATE_HZ = 60.0
 
 
 def plugin_datagrams(motion: np.ndarray, fs: float, rate_hz: float = PLUGIN_RATE_HZ,
-                     heading_deg: float = 0.0, t0: float = 100.0) -> list[tuple[float, bytes]]:
+                     heading_deg: float = 0.0, t0: float = 100.0, layout: str = "xplane"
+                     ) -> list[tuple[float, bytes]]:
     """(plugin time [s], datagram) at rate_hz for motion (K, 6) sampled at fs [Hz]: specific
-    force and angular velocity in V, the attitude integrated from level at heading_deg."""
+    force and angular velocity in V, the attitude integrated from level at heading_deg; the
+    datagrams of the X-Plane or the MSFS plugin (layout, sp7_drake.live.plugin)."""
     from sp7_drake.live.plugin import attitude_rotation
 
     duration = motion.shape[0] / fs
@@ -28,7 +30,8 @@ def plugin_datagrams(motion: np.ndarray, fs: float, rate_hz: float = PLUGIN_RATE
         k = min(int(round(t * fs)), motion.shape[0] - 1)
         r_wv = propagate_attitude(r_wv, motion[k, 3:6], t - previous)
         previous = t
-        out.append((t0 + t, encode_plugin(plugin_sample(t0 + t, motion[k], r_wv))))
+        out.append((t0 + t, encode_plugin(plugin_sample(t0 + t, motion[k], r_wv,
+                                                               layout=layout))))
     return out
 
 

@@ -7,6 +7,17 @@ bytes), of which the cueing manager reads the first 12: t [s], local_ax, local_a
 datagram here must hold 12 to 19 whole floats, the first 12 finite and the first 10 within
 PLUGIN_BOUNDS.
 
+The MSFS plugin (MFS22Plugin) fills the same slots with other quantities (docs/sp7_protocol.md
+section 9), read with layout "msfs": the acceleration in the aircraft's body axes
+(-ACCELERATION BODY X, ACCELERATION BODY Y, -ACCELERATION BODY Z, converted to m/s^2), bank,
+pitch, heading [rad], and ROTATION VELOCITY BODY Z, X, -Y [rad/s]. MSFS's body axes are
+left-handed, x right, y up, z forward: ACCELERATION BODY X is positive to the right, Y up, Z
+forward; ROTATION VELOCITY BODY X is positive pitching down, so (left-handed) Y is positive
+yawing right and Z positive rolling left; bank is positive to the left, pitch positive nose
+down (the MSFS SDK's descriptions of these variables). The lab's manager reads both layouts
+alike, as degrees, and leaves the attitude unused (protocol notes section 12, item 8); here each
+is turned into the MCA's input with its own meaning.
+
 Control words: the first 4 bytes, case-sensitive, trailing bytes ignored (MSFS sends
 "CONN\\0"): QUIT, CONN, DISC, STRT, STOP, STAT.
 """
@@ -24,6 +35,7 @@ from sp7_drake.frames import rpy_matrix
 from sp7_drake.motion.xplane import OGL_TO_ENU, PQR_TO_V
 from sp7_drake.units import DEG, REST_SPECIFIC_FORCE
 
+PLUGIN_LAYOUTS = ("xplane", "msfs")
 PLUGIN_FLOATS = 19
 READ_FLOATS = 12
 CONTROL_WORDS = ("QUIT", "CONN", "DISC", "STRT", "STOP", "STAT")
@@ -102,24 +114,61 @@ def attitude_angles_deg(r_wv: np.ndarray) -> tuple[float, float, float]:
     return float(rpy[0]), float(rpy[1]), float(rpy[2])
 
 
-def vehicle_motion(sample: PluginSample, r_wv: np.ndarray) -> np.ndarray:
-    """(6) the MCA's input from a plugin sample: specific force in V [m/s^2],
-    f_V = R_WV^T (a_W + (0, 0, g)) with the world-frame acceleration a_W of the datagram
-    (X-Plane OpenGL local axes), and the angular velocity in V [rad/s] from P, Q, R."""
-    a_w = OGL_TO_ENU @ np.asarray(sample.acceleration, dtype=float)
-    f_v = r_wv.T @ (a_w + np.array(REST_SPECIFIC_FORCE))
-    omega_v = PQR_TO_V @ np.asarray(sample.rates_deg_s, dtype=float) * DEG
+# MSFS slots -> V (forward, left, up): acceleration (a_left, a_up, -a_forward) and rates
+# (roll left, pitch down, yaw left), the signs worked out in the module docstring.
+MSFS_ACCELERATION_TO_V = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+MSFS_RATES_TO_V = np.diag([-1.0, 1.0, 1.0])
+
+
+def _check_layout(layout: str) -> None:
+    if layout not in PLUGIN_LAYOUTS:
+        raise ValueError(f"plugin layout must be one of {PLUGIN_LAYOUTS}, got {layout!r}")
+
+
+def sample_attitude(sample: PluginSample, layout: str = "xplane") -> np.ndarray:
+    """R_WV (3, 3) of the attitude a plugin sample carries (fields 4-6)."""
+    _check_layout(layout)
+    if layout == "xplane":
+        return attitude_rotation(*sample.attitude_deg)
+    bank, pitch_down, heading = sample.attitude_deg     # [rad] in the MSFS layout
+    return attitude_rotation(-bank / DEG, -pitch_down / DEG, heading / DEG)
+
+
+def vehicle_motion(sample: PluginSample, r_wv: np.ndarray, layout: str = "xplane"
+                   ) -> np.ndarray:
+    """(6) the MCA's input from a plugin sample: specific force in V [m/s^2] and the angular
+    velocity in V [rad/s]. X-Plane: f_V = R_WV^T (a_W + (0, 0, g)) with the world-frame
+    acceleration a_W (OpenGL local axes), rates from P, Q, R [deg/s]. MSFS: the body-frame
+    acceleration a_V plus gravity's share, f_V = a_V + R_WV^T (0, 0, g), rates [rad/s]."""
+    _check_layout(layout)
+    gravity = np.array(REST_SPECIFIC_FORCE)
+    acceleration = np.asarray(sample.acceleration, dtype=float)
+    rates = np.asarray(sample.rates_deg_s, dtype=float)
+    if layout == "xplane":
+        f_v = r_wv.T @ (OGL_TO_ENU @ acceleration + gravity)
+        omega_v = PQR_TO_V @ rates * DEG
+    else:
+        f_v = MSFS_ACCELERATION_TO_V @ acceleration + r_wv.T @ gravity
+        omega_v = MSFS_RATES_TO_V @ rates
     return np.concatenate([f_v, omega_v])
 
 
 def plugin_sample(t: float, motion: np.ndarray, r_wv: np.ndarray, groundspeed: float = 0.0,
-                  mass: float = 0.0) -> PluginSample:
+                  mass: float = 0.0, layout: str = "xplane") -> PluginSample:
     """The datagram content a plugin sends for the MCA input motion (6) at attitude R_WV:
     the inverse of vehicle_motion (for emulators and tests)."""
+    _check_layout(layout)
     motion = np.asarray(motion, dtype=float)
-    a_w = r_wv @ motion[0:3] - np.array(REST_SPECIFIC_FORCE)
-    return PluginSample(float(t), tuple(OGL_TO_ENU.T @ a_w), attitude_angles_deg(r_wv),
-                        tuple(PQR_TO_V @ motion[3:6] / DEG), groundspeed, mass)
+    gravity = np.array(REST_SPECIFIC_FORCE)
+    roll, pitch, heading = attitude_angles_deg(r_wv)
+    if layout == "xplane":
+        a_w = r_wv @ motion[0:3] - gravity
+        return PluginSample(float(t), tuple(OGL_TO_ENU.T @ a_w), (roll, pitch, heading),
+                            tuple(PQR_TO_V @ motion[3:6] / DEG), groundspeed, mass)
+    a_v = motion[0:3] - r_wv.T @ gravity
+    return PluginSample(float(t), tuple(MSFS_ACCELERATION_TO_V.T @ a_v),
+                        (-roll * DEG, -pitch * DEG, heading * DEG),
+                        tuple(MSFS_RATES_TO_V.T @ motion[3:6]), groundspeed, mass)
 
 
 def propagate_attitude(r_wv: np.ndarray, omega_v: np.ndarray, dt: float) -> np.ndarray:
