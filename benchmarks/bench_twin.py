@@ -19,8 +19,9 @@ ratios are measured on the same machine under the same load.
 
 Targets: twin >= 0.6x the plant alone for both loop models at 1 ms and 2 ms, and the twin
 >= 3x real time at 1 ms. On this 2-core VM (December 2026): >= 3x at 1 ms is met for both
-loop models; the ratio to the replay is ~0.65-0.75 at 1 ms and ~0.5-0.6 at 2 ms (to the plant
-at rest ~0.55-0.65 and ~0.45). What bounds it at 2 ms: the twin's systems cost a roughly
+loop models (3.9x rods, 4.5x massless rods); the ratio to the replay is 0.60-0.78 at 1 ms
+and 0.57-0.64 at 2 ms, the massless rods at 2 ms short of 0.6 (to the plant at rest 0.56-0.73
+and 0.50-0.52). What bounds it at 2 ms: the twin's systems cost a roughly
 fixed ~60 ms per simulated second (the drives' compiled update at 500 Hz, the MCA's four
 systems at 125 Hz, the sensors' four at 100 Hz, each a Python call, and Drake's visit of
 every system at each of the ~1000 event times per second), while the massless-rods plant
