@@ -24,9 +24,14 @@ tracking_margin:
   # changes at a corner of the box. Over hostile motions (analyses/stress_twin.py: steps of
   # 50 m/s^2 and 20 rad/s on every axis) the true pose went at most 3.2 mm (surge) and
   # 0.08 deg (roll) beyond the commanded box; on cueing motion (X-Plane, the scenarios)
-  # below 0.5 mm.
-  position_mm: 4.0
-  orientation_deg: 0.2
+  # below 0.5 mm. The controller twin (sp7 serve-twin) follows arbitrary targets, which the
+  # MCA never sends: corner-to-corner jumps, switched every ~80 ms, took it up to 4.4 mm
+  # (surge) and 0.51 deg (roll) beyond the commanded box (eight 60 s runs), so the margin
+  # covers those with 1.6 mm and 0.3 deg to spare (analyses/stress_controller_twin.py). The
+  # controller's zero pose (0.401 m) lies 1 mm below the commanded heave range, 5 mm inside
+  # the prescribed one.
+  position_mm: 6.0
+  orientation_deg: 0.8
 seed: 0                      # random seed of the sensor noise: a run repeats exactly
 duration_s: 0.0              # simulated time [s]; 0 = the whole input
 tail_s: 0.0                  # rest appended after the input [s]

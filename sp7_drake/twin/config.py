@@ -37,8 +37,8 @@ class TrackingMargin:
     reference to the (shrunk) boundary. The defaults cover the worst excursion measured
     over hostile motions (diagrams/sp7_full.yaml says how)."""
 
-    position_mm: float = 4.0
-    orientation_deg: float = 0.2
+    position_mm: float = 6.0
+    orientation_deg: float = 0.8
 
 
 @dataclasses.dataclass
