@@ -121,6 +121,18 @@ def _probe_connect(probe, port, sent, timeout=60.0) -> float:
             return latency
 
 
+def _until_answered(ask, program: str, tries: int = 3000) -> None:
+    """Call ask() (raising socket.timeout after ~0.1 s without an answer) until it returns:
+    the program is up (it starts in a few seconds); TimeoutError after tries."""
+    for _ in range(tries):
+        try:
+            ask()
+            return
+        except socket.timeout:
+            continue
+    raise TimeoutError(f"{program} did not answer within {tries * 0.1:g} s")
+
+
 def test_the_controller_twin_survives_random_datagrams(tmp_path):
     (port,) = free_ports(1)
     out = tmp_path / "server"
@@ -128,14 +140,7 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     with sp7_process("serve-twin", "--bind", f"{LOOPBACK}:{port}", "--duration", "600",
                      "--out", out) as server, \
             udp_socket() as probe, udp_socket() as fuzzer, udp_socket() as other:
-        for _ in range(3000):   # until the server is up (it starts in a few seconds)
-            try:
-                _probe_connect(probe, port, sent, timeout=0.1)
-                break
-            except socket.timeout:
-                continue
-        else:
-            raise TimeoutError("serve-twin did not answer within 300 s")
+        _until_answered(lambda: _probe_connect(probe, port, sent, timeout=0.1), "serve-twin")
         sent["startup"], sent["probe"] = sent["probe"], 0
         sources = (fuzzer, other)
 
@@ -212,15 +217,10 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
                     pass
                 return time.monotonic() - start
 
-            for _ in range(3000):   # until the manager is up
+            def answered():
                 serve_controller()
-                try:
-                    stat(0.1)
-                    break
-                except socket.timeout:
-                    continue
-            else:
-                raise TimeoutError("sp7 cue did not answer within 300 s")
+                stat(0.1)
+            _until_answered(answered, "sp7 cue")
             counts["startup"], counts["stat"] = counts["stat"], 0
 
             @settings(max_examples=BATCHES, deadline=None, derandomize=True, database=None,

@@ -244,11 +244,6 @@ class JointDrives(LeafSystem):
         """Presets the held torque (7,) [N m] until the first update."""
         context.get_mutable_discrete_state(self._torque).set_value(torque)
 
-    def DoGetWitnessFunctions(self, context):
-        # None. pydrake asks for them after every plant step; without this method each ask
-        # raises and clears an AttributeError, which costs more than this call.
-        return []
-
     def _update(self, context, discrete_state):
         drive_period(self._packed, self._arrays.dt, self._command_period,
                      self._command.Eval(context), self._state.Eval(context),

@@ -12,6 +12,7 @@ by T + period; a later finish counts its plant steps as late and is logged as an
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import gc
 import json
@@ -26,7 +27,8 @@ import numpy as np
 from sp7_drake.live.controller_twin import ControllerTwin, TwinStatus
 from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
 from sp7_drake.live.protocol import (Command, ControllerState, FrameError, MotionData,
-                                     MotionState, ZERO_POSE, encode_frame, from_q16)
+                                     MotionState, ZERO_POSE, encode_frame, from_q16,
+                                     to_q16)
 from sp7_drake.live.session import (WATCHDOG_S, ControllerSession, Event, Home, JointTarget,
                                     Reply, SessionLimits, Target)
 from sp7_drake.live.udp import bound_socket, drain, send
@@ -75,25 +77,31 @@ class TwinServer:
         # Compile the forward kinematics now, not at the first JOINT_TARGETS of a session.
         forward_kinematics(self._legs, np.zeros((1, 7)), np.array(ZERO_POSE))
         self._box = box_bounds(parts.mca.workspace)   # the prescribed box, judged on the true pose
-        self.sock = bound_socket(options.bind, "--bind")
         self.out = out
-        self._platform = CsvStream(out / "platform.csv", ("t",) + POSE_AXES)
-        self._joints = CsvStream(out / "joints.csv", (
-            "t", *[f"q{j}" for j in range(7)], *[f"qd{j}" for j in range(7)],
-            *[f"qref{j}" for j in range(7)], *[f"qdref{j}" for j in range(7)],
-            *[f"tau{j}" for j in range(7)], "ik_status"))
-        self._targets = CsvStream(out / "targets.csv", (
-            "t", "packet_id", "command", "source", "outcome",
-            *[f"v{i}" for i in range(14)]))
-        self._events = CsvStream(out / "events.csv", event_columns())
+        # The socket and logs opened so far are closed if a later one cannot be opened.
+        with contextlib.ExitStack() as opened:
+            self.sock = opened.enter_context(bound_socket(options.bind, "--bind"))
+            self._platform = CsvStream(out / "platform.csv", ("t",) + POSE_AXES)
+            opened.callback(self._platform.close)
+            self._joints = CsvStream(out / "joints.csv", (
+                "t", *[f"q{j}" for j in range(7)], *[f"qd{j}" for j in range(7)],
+                *[f"qref{j}" for j in range(7)], *[f"qdref{j}" for j in range(7)],
+                *[f"tau{j}" for j in range(7)], "ik_status"))
+            opened.callback(self._joints.close)
+            self._targets = CsvStream(out / "targets.csv", (
+                "t", "packet_id", "command", "source", "outcome",
+                *[f"v{i}" for i in range(14)]))
+            opened.callback(self._targets.close)
+            self._events = CsvStream(out / "events.csv", event_columns())
+            opened.callback(self._events.close)
+            self._opened = opened.pop_all()
         self._events_logged = 0
         self.counts = {"datagrams": 0, "targets": 0, "motion_data_sent": 0, "replies": 0,
                        "home_requests": 0}
         self.late_steps = 0
         self.steps = 0
         self.worst_lateness_s = 0.0
-        self._echo = struct.pack("<6i6i", *np.trunc(np.array(ZERO_POSE) * 65536).astype(int),
-                                 *[0] * 6)
+        self._echo = struct.pack("<6i6i", *to_q16(ZERO_POSE), *[0] * 6)
         self._last_target_kind: Command | None = None
         self._last_target_t = -math.inf
         self._homing = False
@@ -271,10 +279,12 @@ class TwinServer:
                 next_sim += period
         finally:
             wall = time.perf_counter() - wall_start
-            self.sock.close()
-            for stream in (self._platform, self._joints, self._targets, self._events):
-                stream.close()
+            self.close()
         return self.summary(wall)
+
+    def close(self) -> None:
+        """Close the socket and finish the logs."""
+        self._opened.close()
 
     def summary(self, wall_s: float) -> dict:
         simulated = self.twin.time()

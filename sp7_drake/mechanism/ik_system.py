@@ -74,11 +74,6 @@ class InverseKinematics(LeafSystem):
         # Load the compiled kernels now, not in the first simulated step.
         ik_command(legs, np.r_[initial_pose, np.zeros(6)], np.zeros(14))
 
-    def DoGetWitnessFunctions(self, context):
-        # None. pydrake asks for them after every plant step; without this method each ask
-        # raises and clears an AttributeError, which costs more than this call.
-        return []
-
     def _update(self, context, discrete_state):
         ik_update(self._legs, self._reference.Eval(context),
                   discrete_state.get_mutable_value(self._command),

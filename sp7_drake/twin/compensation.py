@@ -167,11 +167,6 @@ class MotionCompensation(LeafSystem):
                             np.empty(7), np.empty(7), np.empty(4),
                             np.empty(1))  # load the compiled kernel while building
 
-    def DoGetWitnessFunctions(self, context):
-        # None. pydrake asks for them after every plant step; without this method each ask
-        # raises and clears an AttributeError, which costs more than this call.
-        return []
-
     def _update(self, context, discrete_state):
         compensation_update(
             self._legs, self._X_TC, self._reference == "seat", self._tracker.Eval(context),

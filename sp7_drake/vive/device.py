@@ -109,11 +109,6 @@ class ViveDevice(LeafSystem):
     def period_s(self) -> float:
         return 1.0 / self._params.rate_hz
 
-    def DoGetWitnessFunctions(self, context):
-        # None. pydrake asks for them after every plant step; without this method each ask
-        # raises and clears an AttributeError, which costs more than this call.
-        return []
-
     def _update(self, context, discrete_state):
         v = self._velocity_in.Eval(context)
         kernel.device_update(*self._model, self._pose_in.Eval(context),

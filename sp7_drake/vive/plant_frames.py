@@ -149,11 +149,6 @@ class PlantFrames(LeafSystem):
                      self._joint_poses, self._axes, self._mounts,
                      np.empty(FRAME_SIZE * n))  # load the compiled kernel now
 
-    def DoGetWitnessFunctions(self, context):
-        # None. pydrake asks for them after every plant step; without this method each ask
-        # raises and clears an AttributeError, which costs more than this call.
-        return []
-
     def _calc(self, context, output):
         frame_states(self._state.Eval(context), self._base, self._joint_index,
                      self._joint_poses, self._axes, self._mounts, output.get_mutable_value())
