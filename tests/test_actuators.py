@@ -1,8 +1,7 @@
-"""Joint drives: parameters, the difference equations, limits, the seat fault and a closed
-loop on the Drake plant."""
+"""Joint drives: parameters, the difference equations of both laws, limits, the delay line,
+the seat's identified servo law and a closed loop on the Drake plant."""
 
 import dataclasses
-import itertools
 import math
 import pathlib
 
@@ -30,11 +29,6 @@ PARAMS = ActuatorParams()
 # share (~1.1); the seat 0.34 + reflected 0.125.
 INERTIA = np.array([1.5] * 6 + [0.46])
 SEAT = JOINTS - 1
-
-
-def _faulty(enabled: bool = True) -> ActuatorParams:
-    return dataclasses.replace(PARAMS, seat_fault=dataclasses.replace(PARAMS.seat_fault,
-                                                                      enabled=enabled))
 
 
 def simulate_inertia(params: ActuatorParams, command, seconds: float, substeps: int = 4):
@@ -100,9 +94,15 @@ def test_one_leafsystem_step_matches_the_difference_equations():
     torque, drive = updated.get_vector(0).get_value(), updated.get_vector(1).get_value()
     # the equations of the module docstring, written out for joint arrays
     a = drive_arrays(PARAMS)
+    assert list(a.law) == [0.0] * 6 + [1.0]      # cranks pid, the seat servo
     q_t, v_t, q, v = command[:7], command[7:], state[:7], state[7:]
-    e = q_t - q
-    demand = a.kp * e + a.ki * integral + a.kd * (np.clip(v_t, -6, 6) - v)
+    v_ff = a.feedforward * np.clip(v_t, -6, 6)
+    pid_error = q_t - q
+    v_cmd = np.clip(v_ff + a.position_gain * (q_t - q), -6, 6)
+    servo_error = v_cmd - v
+    e = np.where(a.law == 1.0, servo_error, pid_error)
+    demand = np.where(a.law == 1.0, a.kp * servo_error + a.ki * integral,
+                      a.kp * pid_error + a.ki * integral + a.kd * (v_ff - v))
     k = a.efficiency * a.gear * a.kt
     i_max = a.torque_limit / k
     emf = a.ke * a.gear * v
@@ -113,19 +113,18 @@ def test_one_leafsystem_step_matches_the_difference_equations():
     np.testing.assert_allclose(torque, expected, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(drive[:7], u, rtol=1e-12)
     np.testing.assert_allclose(drive[7:14], i, rtol=1e-12)
-    saturated = drive[14:21] % 4 > 0
+    saturated = (drive[14:21] % 4 > 0) | (a.ki == 0.0)
     np.testing.assert_allclose(drive[21:][~saturated], (integral + e * a.dt)[~saturated])
     # before the first update the output holds the initial torque (zero)
     assert np.all(drives.GetOutputPort("actuation").Eval(context) == 0.0)
     assert drives.GetOutputPort("drive_state").size() == 28
 
 
-@pytest.mark.parametrize("joint", [0, SEAT])
-def test_step_response_settles_with_no_steady_state_error(joint):
-    step = math.radians(5.0)
+def test_the_crank_step_response_settles_with_no_steady_state_error():
+    joint, step = 0, math.radians(5.0)
     load = np.array([68.0] * 6 + [0.0])       # the neutral pose's gravity load on a crank
     a = drive_arrays(PARAMS)
-    q, v, integral = np.zeros(JOINTS), np.zeros(JOINTS), load / a.ki
+    q, v, integral = np.zeros(JOINTS), np.zeros(JOINTS), load / np.where(a.ki > 0, a.ki, 1.0)
     qs = []
     for _ in range(2000):                      # 4 s
         torque, integral, *_ = drive_step(a, integral, np.full(JOINTS, step), np.zeros(JOINTS),
@@ -143,13 +142,76 @@ def test_step_response_settles_with_no_steady_state_error(joint):
     assert rise < 0.1 and overshoot < 15.0 and settle < 1.0, (rise, overshoot, settle)
 
 
+def test_the_seat_servo_is_a_first_order_loop_with_its_time_constant():
+    """A 5 deg step on the seat: the identified servo law's velocity loop is fast, so the
+    response is first order with time constant 1 / kpos (10-90 % rise 2.2 / kpos)."""
+    step = math.radians(5.0)
+    _, q, _, _ = simulate_inertia(PARAMS, lambda t: (np.full(JOINTS, step), np.zeros(JOINTS)),
+                                  2.0)
+    a = drive_arrays(PARAMS)
+    t = a.dt * np.arange(1, q.shape[0] + 1)
+    rise, overshoot, _ = step_metrics(t, q[:, SEAT], step)
+    assert rise == pytest.approx(2.2 / PARAMS.seat.position_gain_1_s, rel=0.15)
+    assert overshoot < 1.0 and abs(q[-1, SEAT] - step) < 1e-3 * step
+
+
+@pytest.mark.parametrize("hold", [False, True])
+def test_the_seat_leads_a_ramp_and_overshoots_a_held_rate_by_its_feed_forward(hold):
+    """On a ramp at v the seat runs (kff - 1) v / kpos ahead of its target; when the target
+    stops but its rate stays, kff v / kpos past it: the real seat's lead and overshoot."""
+    speed, stop = 0.1, 1.5
+    seat = PARAMS.seat
+
+    def command(t):
+        q = min(t, stop) * speed
+        rate = speed if (t < stop or hold) else 0.0
+        return np.full(JOINTS, q), np.full(JOINTS, rate)
+
+    t_end = 4.0 if hold else 1.45
+    t, q, _, _ = simulate_inertia(PARAMS, command, t_end)
+    if hold:
+        past = q[-1, SEAT] - stop * speed
+        assert past == pytest.approx(seat.velocity_feedforward * speed / seat.position_gain_1_s,
+                                     rel=0.03)
+    else:
+        lead = q[-1, SEAT] - t[-1] * speed
+        assert lead == pytest.approx((seat.velocity_feedforward - 1.0) * speed
+                                     / seat.position_gain_1_s, rel=0.05)
+
+
+def test_the_delay_line_delays_the_reference_by_whole_periods():
+    """delay_s = 3 periods: the torques are those of the undelayed drive, 3 periods later
+    (the line starts filled with the first command: set_command)."""
+    a = drive_arrays(PARAMS)
+    delayed = dataclasses.replace(PARAMS, seat=dataclasses.replace(PARAMS.seat,
+                                                                   delay_s=3 * a.dt))
+    rng = np.random.default_rng(5)
+    commands = rng.normal(0, 0.1, (12, 14))
+    state = rng.normal(0, 0.1, 14)
+    torques = {}
+    for name, params in (("now", PARAMS), ("late", delayed)):
+        drives = JointDrives(params)
+        context = drives.CreateDefaultContext()
+        drives.set_command(context, commands[0])
+        drives.GetInputPort("joint_state").FixValue(context, state)
+        out = []
+        for command in commands:
+            drives.GetInputPort("joint_command").FixValue(context, command)
+            updated = drives.EvalUniquePeriodicDiscreteUpdate(context)
+            out.append(updated.get_vector(0).get_value().copy())
+            context.SetDiscreteState(updated)
+        torques[name] = np.array(out)
+    np.testing.assert_array_equal(torques["late"][3:, SEAT], torques["now"][:-3, SEAT])
+    np.testing.assert_array_equal(torques["late"][:, :SEAT], torques["now"][:, :SEAT])
+
+
 commands = st.lists(st.floats(-3.0, 3.0), min_size=14, max_size=14)
 states = st.lists(st.floats(-8.0, 8.0), min_size=14, max_size=14)
 
 
 @given(commands, states, st.lists(st.floats(-1.0, 1.0), min_size=7, max_size=7))
 def test_torque_voltage_and_current_limits_hold(command, state, integral):
-    a = drive_arrays(_faulty(False))
+    a = drive_arrays(PARAMS)
     command, state, integral = np.array(command), np.array(state), np.array(integral)
     torque, new_integral, voltage, current, _ = drive_step(
         a, integral, command[:7], command[7:], state[:7], state[7:])
@@ -157,6 +219,7 @@ def test_torque_voltage_and_current_limits_hold(command, state, integral):
     assert np.all(np.abs(voltage) <= a.voltage_max) and np.all(a.voltage_max <= 48.0)
     assert np.all(np.abs(current) <= a.torque_limit / (a.efficiency * a.gear * a.kt) + 1e-9)
     assert np.all(np.abs(a.ki * new_integral) <= a.torque_limit + 1e-9)
+    assert np.all(new_integral[a.ki == 0.0] == 0.0)
 
 
 def test_drive_stays_below_the_speed_limit_on_a_far_target():
@@ -165,25 +228,6 @@ def test_drive_stays_below_the_speed_limit_on_a_far_target():
     rate = np.diff(q, axis=0) / drive_arrays(PARAMS).dt
     assert np.all(np.abs(rate) <= 6.0 * 1.001)
     assert np.all(np.abs(torque) <= drive_arrays(PARAMS).torque_limit)
-
-
-TYPICAL_YAW_MOVES = list(itertools.product((90.0, 110.0), (0.9, 1.0, 1.1)))  # deg, s
-
-
-@pytest.mark.parametrize("enabled", [False, True])
-def test_seat_fault_overshoots_3_to_5_deg(enabled):
-    overshoots = []
-    for amplitude_deg, duration in TYPICAL_YAW_MOVES:
-        amplitude = math.radians(amplitude_deg)
-        _, q, _, _ = simulate_inertia(_faulty(enabled), minimum_jerk(amplitude, duration),
-                                      duration + 1.5)
-        overshoots.append(math.degrees(q[:, SEAT].max() - amplitude))
-        assert abs(q[-1, SEAT] - amplitude) < math.radians(1.5)   # back near the target
-    if enabled:
-        assert all(3.0 <= o <= 5.0 for o in overshoots), overshoots
-        assert overshoots[0] < overshoots[-3]  # more acceleration, more overshoot (0.9 s moves)
-    else:
-        assert all(o < 0.3 for o in overshoots), overshoots
 
 
 def test_selector_and_actuation_order():
@@ -231,7 +275,8 @@ def test_closed_loop_on_the_drake_plant_reaches_the_ik_target():
     set_joint_pose(plant, plant_context, neutral, q0[0])
     set_reflected_inertia(plant, plant_context, PARAMS)
     hold, _ = holding_torques(plant, plant_context)
-    drives.set_integral(drives_context, hold / drive_arrays(PARAMS).ki)  # starts holding
+    ki = drive_arrays(PARAMS).ki
+    drives.set_integral(drives_context, np.divide(hold, ki, out=np.zeros(7), where=ki > 0))
     drives.set_torque(drives_context, hold)
     simulator = Simulator(diagram, context)
     simulator.AdvanceTo(1.0)
@@ -242,8 +287,9 @@ def test_closed_loop_on_the_drake_plant_reaches_the_ik_target():
 
 
 def test_setpoint_is_extrapolated_along_the_commanded_rate_until_the_next_command():
-    """With a command period, each period's target is q_cmd + v_cmd s (s the time since the
-    command arrived, at most the period); a new command starts again from s = 0."""
+    """With a command period, each period's target of a pid drive is q_cmd + v_cmd s (s the
+    time since the command arrived, at most the period); a new command starts again from
+    s = 0. A servo drive (the seat) holds the command as it came."""
     a = drive_arrays(PARAMS)
     period = 3.5 * a.dt
     drives = JointDrives(PARAMS, command_period_s=period)
@@ -257,7 +303,8 @@ def test_setpoint_is_extrapolated_along_the_commanded_rate_until_the_next_comman
                              (first, period), (first, period), (second, 0.0), (second, a.dt)]:
         drives.GetInputPort("joint_command").FixValue(context, command)
         updated = drives.EvalUniquePeriodicDiscreteUpdate(context)
-        torque, integral, *_ = drive_step(a, integral, command[:7] + command[7:] * elapsed,
+        torque, integral, *_ = drive_step(a, integral,
+                                          command[:7] + command[7:] * elapsed * a.extrapolate,
                                           command[7:], state[:7], state[7:])
         np.testing.assert_array_equal(updated.get_vector(0).get_value(), torque)
         np.testing.assert_array_equal(updated.get_vector(1).get_value()[21:], integral)

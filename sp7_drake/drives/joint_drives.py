@@ -1,13 +1,20 @@
 """JointDrives: joint_command (14) + joint_state (14) -> actuation (7) + drive_state (28).
 
-The seven drives of SP7 (crank_0..5, seat_yaw), each a digital PID position loop driving a
-PWM bridge, a DC motor and a gearbox, discrete at the controller rate. One period k:
+The seven drives of SP7 (crank_0..5, seat_yaw), each a digital position loop driving a PWM
+bridge, a DC motor and a gearbox, discrete at the controller rate. One period k, for a
+reference (q_t, v_t) (the reference of d periods ago with a transport delay of d periods):
 
-    v_r   = clip(v_t, +-v_lim)                 (target-rate feedforward, 0 if switched off)
-    e     = q_t - q,   e_d = v_r - v           (derivative on error; the reference rate is the
-                                                IK's analytic rate, so a target step gives
-                                                no derivative kick; v is the measured rate)
-    tau_d = kp e + ki I + kd e_d               (output-side demand [N m])
+  law "pid" (a PID position loop straight to the current):
+    e     = q_t - q,   tau_d = kp e + ki I + kd (clip(v_t, +-v_lim) - v),   I = sum e dt
+                                               (derivative on error; the reference rate is
+                                                the IK's analytic rate, so a target step
+                                                gives no derivative kick)
+  law "servo" (an industrial servo's cascade, the form identified on the real seat):
+    v_cmd = clip(kff clip(v_t, +-v_lim) + kpos (q_t - q), +-v_lim)   (position loop with
+                                               velocity feed-forward: q follows a ramp by
+                                               (kff - 1) v / kpos ahead when kff > 1)
+    e     = v_cmd - v,  tau_d = kv e + kvi I,  I = sum e dt          (velocity PI loop)
+  both:
     i_d   = clip(tau_d / (eta N Kt), +-i_max)  (i_max = tau_lim / (eta N Kt): current limit)
     u_cmd = R i_d + Ke N v                     (PWM voltage with back-EMF compensation)
     u     = clip(u_cmd, +-u_max),  u_max = min(supply, Ke N v_lim)
@@ -16,14 +23,18 @@ PWM bridge, a DC motor and a gearbox, discrete at the controller rate. One perio
     I    += e dt   unless the demand saturated (voltage or current) and e pushes further
                    into the saturation (conditional integration); |ki I| <= tau_lim.
 
-tau is held (zero-order hold) until the next period.
+tau is held (zero-order hold) until the next period. In the arrays (DriveArrays) kp, ki, kd
+are the torque loop's gains of either law (servo: kp = kv, ki = kvi, kd unused), feedforward
+the rate feed-forward gain (pid: 1) and position_gain kpos (servo only).
 
-Setpoint interpolation: the command arrives at the MCA rate, slower than the drives. Held
-as a staircase, a moving target would fall behind by up to one command period (v T: 8 mrad
-at 1 rad/s and 125 Hz, a torque ripple of kp v T at every command). So each drive
+Setpoint interpolation ("pid"): the command arrives at the MCA rate, slower than the drives.
+Held as a staircase, a moving target would fall behind by up to one command period (v T:
+8 mrad at 1 rad/s and 125 Hz, a torque ripple of kp v T at every command). So each pid drive
 extrapolates the last command along its rate, q_t = q_cmd + v_cmd s, s the time since that
 command arrived (at most one command period), as servo drives interpolate the setpoints of
-a slower master. The electrical time constant L/R of
+a slower master. A "servo" drive holds the command as it arrives and feeds its rate forward:
+what the real controller does (its reported reference is the last target, a staircase).
+The electrical time constant L/R of
 such a motor is ~1 ms (L ~ 0.15 mH, R ~ 0.15 ohm), below the 2 ms controller period and
 ~50x below the mechanical time constant, and the PWM (tens of kHz) is averaged: the current
 is taken as settled within each period, i = (u - Ke N v) / R.
@@ -36,8 +47,9 @@ The gearbox's reflected rotor inertia N^2 J_r is not in this torque: Drake adds 
 mass matrix through the JointActuator's rotor inertia and gear ratio (set_reflected_inertia).
 
 drive_state (28): PWM voltage u (7) [V], motor current i (7) [A], saturation flags (7; bit 0
-voltage, bit 1 current/torque, bit 2 speed), integrator I (7) [rad s]. The interpolation
-keeps the last command (14) and the time since it arrived (1) in a state of its own.
+voltage, bit 1 current/torque, bit 2 speed), integrator I (7) [rad s for pid, rad for
+servo]. The interpolation keeps the last command (14), the time since it arrived (1) and
+the delay line (14 per period of the longest delay) in a state of its own.
 """
 
 from __future__ import annotations
@@ -53,6 +65,8 @@ from pydrake.systems.framework import Context, LeafSystem
 from sp7_drake.mechanism.plant import ACTUATED_JOINTS
 from sp7_drake.drives.params import ActuatorParams, DriveParams, problems_of
 
+PID, SERVO = 0.0, 1.0
+
 JOINTS = len(ACTUATED_JOINTS)
 DRIVE_STATE = 4 * JOINTS
 SATURATED_VOLTAGE, SATURATED_CURRENT, SATURATED_SPEED = 1, 2, 4
@@ -61,10 +75,14 @@ SATURATED_VOLTAGE, SATURATED_CURRENT, SATURATED_SPEED = 1, 2, 4
 class DriveArrays(NamedTuple):
     """The parameters as arrays (7,) in ACTUATED_JOINTS order, and the period dt [s]."""
 
-    kp: np.ndarray
-    ki: np.ndarray
-    kd: np.ndarray
-    feedforward: np.ndarray   # 1.0 = the target rate feeds the derivative term, 0.0 = not
+    law: np.ndarray           # PID or SERVO
+    kp: np.ndarray            # torque loop P gain: pid on q [N m/rad], servo on v [N m s/rad]
+    ki: np.ndarray            # its integral gain: pid [N m/(rad s)], servo [N m/rad]
+    kd: np.ndarray            # pid only [N m s/rad]
+    feedforward: np.ndarray   # gain of the target rate (pid: 1, servo: kff)
+    position_gain: np.ndarray  # servo only: kpos [1/s]
+    extrapolate: np.ndarray   # 1.0 = the setpoint is extrapolated along its rate (pid)
+    delay: np.ndarray         # transport delay of the reference [controller periods]
     gear: np.ndarray
     efficiency: np.ndarray
     kt: np.ndarray
@@ -78,7 +96,7 @@ class DriveArrays(NamedTuple):
 
 
 def drive_arrays(params: ActuatorParams) -> DriveArrays:
-    """ActuatorParams -> DriveArrays (six crank drives, then the seat; fault applied)."""
+    """ActuatorParams -> DriveArrays (six crank drives, then the seat)."""
     problems = problems_of(params)
     if problems:
         raise ValueError("; ".join(f"{p.field}: {p.reason}" for p in problems))
@@ -87,19 +105,29 @@ def drive_arrays(params: ActuatorParams) -> DriveArrays:
     def column(name: str) -> np.ndarray:
         return np.array([float(getattr(d, name)) for d in drives])
 
-    kp, kd, feedforward = column("kp"), column("kd"), np.ones(JOINTS)
-    if params.seat_fault.enabled:
-        kp[-1] *= params.seat_fault.kp_factor
-        kd[-1] *= params.seat_fault.kd_factor
-        feedforward[-1] = 1.0 if params.seat_fault.rate_feedforward else 0.0
+    servo = np.array([d.law == "servo" for d in drives])
     gear, ke = column("gear_ratio"), column("back_emf_v_s_rad")
+    dt = 1.0 / params.crank.controller_rate_hz
     return DriveArrays(
-        kp=kp, ki=column("ki"), kd=kd, feedforward=feedforward, gear=gear,
-        efficiency=column("efficiency"), kt=column("torque_constant_nm_a"), ke=ke,
+        law=np.where(servo, SERVO, PID),
+        kp=np.where(servo, column("velocity_gain_nm_s_rad"), column("kp")),
+        ki=np.where(servo, column("velocity_integral_gain_nm_rad"), column("ki")),
+        kd=np.where(servo, 0.0, column("kd")),
+        feedforward=np.where(servo, column("velocity_feedforward"), 1.0),
+        position_gain=np.where(servo, column("position_gain_1_s"), 0.0),
+        extrapolate=np.where(servo, 0.0, 1.0),
+        delay=np.round(column("delay_s") / dt),
+        gear=gear, efficiency=column("efficiency"), kt=column("torque_constant_nm_a"), ke=ke,
         resistance=column("resistance_ohm"),
         voltage_max=np.minimum(column("supply_v"), ke * gear * column("speed_limit_rad_s")),
         friction=column("viscous_friction_nm_s_rad"), torque_limit=column("torque_limit_nm"),
-        speed_limit=column("speed_limit_rad_s"), dt=1.0 / params.crank.controller_rate_hz)
+        speed_limit=column("speed_limit_rad_s"), dt=dt)
+
+
+def setpoint_size(a: DriveArrays) -> int:
+    """Length of the setpoint state: last command (14), time since it arrived (1), delay line
+    (14 per period of the longest delay)."""
+    return 2 * JOINTS + 1 + 2 * JOINTS * int(a.delay.max())
 
 
 @njit(cache=True)
@@ -134,8 +162,14 @@ def _drive_joint(a: DriveArrays, j: int, integral: float, q_target: float, v_tar
                  q: float, v: float):
     """The module docstring's period for joint j: (torque, integral, voltage, current, flags)."""
     v_ref = a.feedforward[j] * _clip(v_target, -a.speed_limit[j], a.speed_limit[j])
-    error = q_target - q
-    demand = a.kp[j] * error + a.ki[j] * integral + a.kd[j] * (v_ref - v)
+    if a.law[j] == SERVO:
+        v_cmd = _clip(v_ref + a.position_gain[j] * (q_target - q), -a.speed_limit[j],
+                      a.speed_limit[j])
+        error = v_cmd - v
+        demand = a.kp[j] * error + a.ki[j] * integral
+    else:
+        error = q_target - q
+        demand = a.kp[j] * error + a.ki[j] * integral + a.kd[j] * (v_ref - v)
     torque_per_amp = a.efficiency[j] * a.gear[j] * a.kt[j]
     current_max = a.torque_limit[j] / torque_per_amp
     current_demand = _clip(demand / torque_per_amp, -current_max, current_max)
@@ -172,7 +206,7 @@ def drive_step(a: DriveArrays, integral: np.ndarray, q_target: np.ndarray,
 
 
 def _packed(a: DriveArrays) -> np.ndarray:
-    """The (13, 7) parameter rows of a (its fields but dt), for drive_period."""
+    """The (17, 7) parameter rows of a (its fields but dt), for drive_period."""
     return np.ascontiguousarray(np.vstack(a[:-1]))
 
 
@@ -180,17 +214,31 @@ def _packed(a: DriveArrays) -> np.ndarray:
 def drive_period(packed: np.ndarray, dt: float, command_period_s: float, command: np.ndarray,
                  joint_state: np.ndarray, torque: np.ndarray, drive: np.ndarray,
                  setpoint: np.ndarray) -> None:
-    """One JointDrives update in place: torque (7), drive (28) and setpoint (15) hold the
-    state before the update (see JointDrives) and receive the state after it."""
+    """One JointDrives update in place: torque (7), drive (28) and setpoint (setpoint_size)
+    hold the state before the update (see JointDrives) and receive the state after it."""
     a = DriveArrays(packed[0], packed[1], packed[2], packed[3], packed[4], packed[5],
                     packed[6], packed[7], packed[8], packed[9], packed[10], packed[11],
-                    packed[12], dt)
+                    packed[12], packed[13], packed[14], packed[15], packed[16], dt)
     elapsed = _elapsed(command, setpoint, setpoint[2 * JOINTS], dt, command_period_s)
+    line = setpoint[2 * JOINTS + 1:]
+    periods = line.shape[0] // (2 * JOINTS)
     for j in range(JOINTS):
+        q_target = command[j] + command[JOINTS + j] * elapsed * a.extrapolate[j]
+        v_target = command[JOINTS + j]
+        delay = int(a.delay[j])
+        if delay > 0:   # the line holds the targets of 1..periods periods ago
+            q_now, v_now = q_target, v_target
+            q_target = line[(delay - 1) * 2 * JOINTS + j]
+            v_target = line[(delay - 1) * 2 * JOINTS + JOINTS + j]
+            for k in range(periods - 1, 0, -1):
+                line[k * 2 * JOINTS + j] = line[(k - 1) * 2 * JOINTS + j]
+                line[k * 2 * JOINTS + JOINTS + j] = line[(k - 1) * 2 * JOINTS + JOINTS + j]
+            line[j] = q_now
+            line[JOINTS + j] = v_now
         (torque[j], drive[3 * JOINTS + j], drive[j], drive[JOINTS + j],
          drive[2 * JOINTS + j]) = _drive_joint(
-            a, j, drive[3 * JOINTS + j], command[j] + command[JOINTS + j] * elapsed,
-            command[JOINTS + j], joint_state[j], joint_state[JOINTS + j])
+            a, j, drive[3 * JOINTS + j], q_target, v_target, joint_state[j],
+            joint_state[JOINTS + j])
     setpoint[:2 * JOINTS] = command
     setpoint[2 * JOINTS] = elapsed
 
@@ -202,9 +250,9 @@ class JointDrives(LeafSystem):
     system's output; joint_state (14): measured angles (7) then rates (7), order
     crank_0..5, seat_yaw (joint_state_selector(plant) extracts them from the plant's state).
     Outputs: actuation (7) [N m], the torque held since the last update; drive_state (28),
-    see the module docstring. State: the torque (7), [u, i, flags, I] (28) and the
-    interpolation's [last command (14), time since it arrived (1)]; an update is one compiled
-    call (drive_period) that writes them in place.
+    see the module docstring. State: the torque (7), [u, i, flags, I] (28) and the setpoint
+    [last command (14), time since it arrived (1), delay line (setpoint_size)]; an update is
+    one compiled call (drive_period) that writes them in place.
     command_period_s: the period of joint_command, the longest the drives extrapolate a
     command along its rate (0: the command is held as it is). offset_s: time of the first
     update [s].
@@ -222,14 +270,14 @@ class JointDrives(LeafSystem):
         self._state = self.DeclareVectorInputPort("joint_state", 2 * JOINTS)
         self._torque = self.DeclareDiscreteState(JOINTS)
         self._drive = self.DeclareDiscreteState(DRIVE_STATE)
-        self._setpoint = self.DeclareDiscreteState(2 * JOINTS + 1)
+        self._setpoint = self.DeclareDiscreteState(setpoint_size(self._arrays))
         self.DeclareStateOutputPort("actuation", self._torque)
         self.DeclareStateOutputPort("drive_state", self._drive)
         self.DeclarePeriodicDiscreteUpdateEvent(self._arrays.dt, offset_s, self._update)
         # Load the compiled kernel now, not in the first simulated step.
         drive_period(self._packed, self._arrays.dt, self._command_period, np.zeros(2 * JOINTS),
                      np.zeros(2 * JOINTS), np.zeros(JOINTS), np.zeros(DRIVE_STATE),
-                     np.zeros(2 * JOINTS + 1))
+                     np.zeros(setpoint_size(self._arrays)))
 
     @property
     def arrays(self) -> DriveArrays:
@@ -243,6 +291,16 @@ class JointDrives(LeafSystem):
     def set_torque(self, context: Context, torque: np.ndarray) -> None:
         """Presets the held torque (7,) [N m] until the first update."""
         context.get_mutable_discrete_state(self._torque).set_value(torque)
+
+    def set_command(self, context: Context, command: np.ndarray) -> None:
+        """Presets the last command (14) and fills the delay line with it, as if it had been
+        the command for as long as the longest delay."""
+        setpoint = context.get_mutable_discrete_state(self._setpoint).get_mutable_value()
+        command = np.asarray(command, dtype=float)
+        setpoint[:2 * JOINTS] = command
+        setpoint[2 * JOINTS] = 0.0
+        line = setpoint[2 * JOINTS + 1:].reshape(-1, 2 * JOINTS)
+        line[:] = command
 
     def _update(self, context, discrete_state):
         drive_period(self._packed, self._arrays.dt, self._command_period,
