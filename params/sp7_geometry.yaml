@@ -10,7 +10,8 @@ pair_angles_deg: [0.0, 120.0, 240.0]   # base pairs; platform pairs sit 60 deg f
 base_pair_half_spacing_deg: 10.0
 platform_pair_half_spacing_deg: 10.0
 crank_axis_height_m: 0.0       # height of the crank axes above the floor
-home_height_m: 0.400           # every crank horizontal here; sets the rod length (0.4861 m)
+home_height_m: 0.401           # every crank horizontal here (the real controller's zero pose: its cranks
+                               # read 0 at z = 0.401 m); sets the rod length (0.4869 m)
 crank_limits_deg: [-80.0, 80.0]
 seat_height_m: 0.10            # seat frame above the platform frame
 mass:

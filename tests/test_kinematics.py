@@ -24,10 +24,10 @@ def hexapod(pose):
 
 
 def test_home_pose_has_every_crank_at_zero():
-    joints, status = inverse_kinematics(LEGS, [0, 0, 0.400, 0, 0, 0])
+    joints, status = inverse_kinematics(LEGS, [0, 0, 0.401, 0, 0, 0])
     np.testing.assert_allclose(joints[0], 0.0, atol=1e-12)
     assert np.all(status == REACHABLE)
-    assert LEGS.rod == pytest.approx(0.4861, abs=1e-4)
+    assert LEGS.rod == pytest.approx(0.4869, abs=1e-4)
 
 
 @given(pose=prescribed_pose())

@@ -70,13 +70,13 @@
   </joint>
   <link name="rod_0">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -85,7 +85,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -93,7 +93,7 @@
   <drake:joint name="ball_0" type="ball">
     <parent link="crank_0"/>
     <child link="rod_0"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
   </drake:joint>
   <link name="crank_1">
     <inertial>
@@ -116,13 +116,13 @@
   </joint>
   <link name="rod_1">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -131,7 +131,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -139,7 +139,7 @@
   <drake:joint name="ball_1" type="ball">
     <parent link="crank_1"/>
     <child link="rod_1"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
   </drake:joint>
   <link name="crank_2">
     <inertial>
@@ -162,13 +162,13 @@
   </joint>
   <link name="rod_2">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -177,7 +177,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -185,7 +185,7 @@
   <drake:joint name="ball_2" type="ball">
     <parent link="crank_2"/>
     <child link="rod_2"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
   </drake:joint>
   <link name="crank_3">
     <inertial>
@@ -208,13 +208,13 @@
   </joint>
   <link name="rod_3">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -223,7 +223,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -231,7 +231,7 @@
   <drake:joint name="ball_3" type="ball">
     <parent link="crank_3"/>
     <child link="rod_3"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
   </drake:joint>
   <link name="crank_4">
     <inertial>
@@ -254,13 +254,13 @@
   </joint>
   <link name="rod_4">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -269,7 +269,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -277,7 +277,7 @@
   <drake:joint name="ball_4" type="ball">
     <parent link="crank_4"/>
     <child link="rod_4"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
   </drake:joint>
   <link name="crank_5">
     <inertial>
@@ -300,13 +300,13 @@
   </joint>
   <link name="rod_5">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -315,7 +315,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -323,7 +323,7 @@
   <drake:joint name="ball_5" type="ball">
     <parent link="crank_5"/>
     <child link="rod_5"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
   </drake:joint>
   <link name="platform">
     <inertial>
@@ -455,57 +455,57 @@
     </actuator>
   </transmission>
   <frame name="crank_0_tip" link="crank_0" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_0_end" link="rod_0" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_0_end" link="rod_0" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_0" link="platform" xyz="0.192836282906 0.229813332936 0" rpy="0 0 0"/>
   <frame name="crank_1_tip" link="crank_1" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_1_end" link="rod_1" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_1_end" link="rod_1" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_1" link="platform" xyz="0.102606042998 0.281907786236 0" rpy="0 0 0"/>
   <frame name="crank_2_tip" link="crank_2" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_2_end" link="rod_2" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_2_end" link="rod_2" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_2" link="platform" xyz="-0.295442325904 0.0520944533 0" rpy="0 0 0"/>
   <frame name="crank_3_tip" link="crank_3" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_3_end" link="rod_3" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_3_end" link="rod_3" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_3" link="platform" xyz="-0.295442325904 -0.0520944533 0" rpy="0 0 0"/>
   <frame name="crank_4_tip" link="crank_4" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_4_end" link="rod_4" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_4_end" link="rod_4" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_4" link="platform" xyz="0.102606042998 -0.281907786236 0" rpy="0 0 0"/>
   <frame name="crank_5_tip" link="crank_5" xyz="0.25 0 0" rpy="0 0 0"/>
-  <frame name="rod_5_end" link="rod_5" xyz="0 0 0.4860746091" rpy="0 0 0"/>
+  <frame name="rod_5_end" link="rod_5" xyz="0 0 0.486897859526" rpy="0 0 0"/>
   <frame name="anchor_5" link="platform" xyz="0.192836282906 -0.229813332936 0" rpy="0 0 0"/>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_0"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="0.192836282906 0.229813332936 0"/>
   </drake:ball_constraint>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_1"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="0.102606042998 0.281907786236 0"/>
   </drake:ball_constraint>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_2"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="-0.295442325904 0.0520944533 0"/>
   </drake:ball_constraint>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_3"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="-0.295442325904 -0.0520944533 0"/>
   </drake:ball_constraint>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_4"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="0.102606042998 -0.281907786236 0"/>
   </drake:ball_constraint>
   <drake:ball_constraint>
     <drake:ball_constraint_body_A name="rod_5"/>
     <drake:ball_constraint_body_B name="platform"/>
-    <drake:ball_constraint_p_AP value="0 0 0.4860746091"/>
+    <drake:ball_constraint_p_AP value="0 0 0.486897859526"/>
     <drake:ball_constraint_p_BQ value="0.192836282906 -0.229813332936 0"/>
   </drake:ball_constraint>
 </robot>

@@ -84,13 +84,13 @@
   </link>
   <link name="rod_0">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -99,7 +99,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -107,7 +107,7 @@
   <joint name="ball_0_z" type="revolute">
     <parent link="crank_0"/>
     <child link="rod_0_z"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>
@@ -160,13 +160,13 @@
   </link>
   <link name="rod_1">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -175,7 +175,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -183,7 +183,7 @@
   <joint name="ball_1_z" type="revolute">
     <parent link="crank_1"/>
     <child link="rod_1_z"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>
@@ -236,13 +236,13 @@
   </link>
   <link name="rod_2">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -251,7 +251,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -259,7 +259,7 @@
   <joint name="ball_2_z" type="revolute">
     <parent link="crank_2"/>
     <child link="rod_2_z"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>
@@ -312,13 +312,13 @@
   </link>
   <link name="rod_3">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -327,7 +327,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -335,7 +335,7 @@
   <joint name="ball_3_z" type="revolute">
     <parent link="crank_3"/>
     <child link="rod_3_z"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>
@@ -388,13 +388,13 @@
   </link>
   <link name="rod_4">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -403,7 +403,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -411,7 +411,7 @@
   <joint name="ball_4_z" type="revolute">
     <parent link="crank_4"/>
     <child link="rod_4_z"/>
-    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.981406007233 1.712744487906"/>
+    <origin xyz="0.25 0 0" rpy="3.14159265359 -0.982536177586 1.712395220958"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>
@@ -464,13 +464,13 @@
   </link>
   <link name="rod_5">
     <inertial>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.019745293801" ixy="0" ixz="0" iyy="0.019745293801" iyz="0" izz="0.0001125"/>
+      <inertia ixx="0.019812043801" ixy="0" ixz="0" iyy="0.019812043801" iyz="0" izz="0.0001125"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.24303730455" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.4860746091"/></geometry>
+      <origin xyz="0 0 0.243448929763" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="0.486897859526"/></geometry>
       <material name="orange"/>
     </visual>
     <visual>
@@ -479,7 +479,7 @@
       <material name="dark"/>
     </visual>
     <visual>
-      <origin xyz="0 0 0.4860746091" rpy="0 0 0"/>
+      <origin xyz="0 0 0.486897859526" rpy="0 0 0"/>
       <geometry><sphere radius="0.025"/></geometry>
       <material name="dark"/>
     </visual>
@@ -487,7 +487,7 @@
   <joint name="ball_5_z" type="revolute">
     <parent link="crank_5"/>
     <child link="rod_5_z"/>
-    <origin xyz="0.25 0 0" rpy="0 -0.981406007233 -1.428848165684"/>
+    <origin xyz="0.25 0 0" rpy="0 -0.982536177586 -1.429197432632"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.14159265359" upper="3.14159265359" effort="0" velocity="100"/>
   </joint>

@@ -47,7 +47,7 @@ class Sp7Geometry:
     base_pair_half_spacing_deg: float = 10.0
     platform_pair_half_spacing_deg: float = 10.0
     crank_axis_height_m: float = 0.0
-    home_height_m: float = 0.400
+    home_height_m: float = 0.401
     crank_limits_deg: list[float] = dataclasses.field(default_factory=lambda: [-80.0, 80.0])
     seat_height_m: float = 0.10  # seat frame S above the platform frame P along its normal
     mass: MassProperties = dataclasses.field(default_factory=MassProperties)
