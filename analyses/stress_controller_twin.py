@@ -2,6 +2,11 @@
 under arbitrary targets (sp7_drake.live.stress): the figures behind the tracking margin's
 controller part (diagrams/sp7_full.yaml).
 
+The hexapod's five axes are held to the box. The seat's yaw is reported beside them but is not
+a limit: the seat turns without end stops, and the real controller's seat loop (velocity
+feed-forward kff = 1.78, position gain kpos = 8.39 /s, params/sp7_actuators.yaml) runs ahead
+of a moving reference by (kff - 1) v / kpos, which the envelope's yaw speed makes large.
+
 Run: .venv/bin/python analyses/stress_controller_twin.py [--runs 8] [--seconds 60]
 """
 
@@ -33,6 +38,9 @@ def main() -> None:
         f"{a} {v:+.2f}" for a, v in zip(POSE_AXES, worst_c * SCALE)))
     print("worst beyond the prescribed box (mm, deg; negative = inside): " + ", ".join(
         f"{a} {v:+.2f}" for a, v in zip(POSE_AXES, worst_p * SCALE)))
+    inside = bool(np.all(worst_p[:5] < 0.0))
+    print(f"hexapod (surge..pitch) inside the prescribed box: {inside}; seat yaw (no end stop) "
+          f"up to {worst_c[5] * SCALE[5]:+.2f} deg beyond the commanded range")
 
 
 if __name__ == "__main__":

@@ -22,12 +22,13 @@ tracking_margin:
   # motion envelope keeps every reference one the drives can follow; what is left is the
   # position loops' error in the mechanism's soft directions (surge, sway) when the load
   # changes at a corner of the box. Over hostile motions (analyses/stress_twin.py: steps of
-  # 50 m/s^2 and 20 rad/s on every axis) the true pose went at most 3.2 mm (surge) and
-  # 0.08 deg (roll) beyond the commanded box; on cueing motion (X-Plane, the scenarios)
+  # 50 m/s^2 and 20 rad/s on every axis) the true pose went at most 1.9 mm (surge) and
+  # 0.11 deg (roll) beyond the commanded box; on cueing motion (X-Plane, the scenarios)
   # below 0.5 mm. The controller twin (sp7 serve-twin) follows arbitrary targets, which the
-  # MCA never sends: corner-to-corner jumps, switched every ~80 ms, took it up to 4.4 mm
+  # MCA never sends: corner-to-corner jumps, switched every ~80 ms, took it up to 4.3 mm
   # (surge) and 0.51 deg (roll) beyond the commanded box (eight 60 s runs), so the margin
-  # covers those with 1.6 mm and 0.3 deg to spare (analyses/stress_controller_twin.py). The
+  # covers those with 1.7 mm and 0.29 deg to spare (analyses/stress_controller_twin.py; the
+  # seat's yaw, without end stops, leads a moving reference and is not held to the box). The
   # controller's zero pose (0.401 m) lies 1 mm below the commanded heave range, 5 mm inside
   # the prescribed one.
   position_mm: 6.0

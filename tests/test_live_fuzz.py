@@ -176,7 +176,8 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     assert s["targets_executed"] > 1000
     assert s["true_pose_inside_box"]
     platform = np.loadtxt(out / "platform.csv", delimiter=",", skiprows=1)
-    assert np.all(platform[:, 1:] >= LOWER) and np.all(platform[:, 1:] <= UPPER)
+    hexapod = platform[:, 1:6]   # the seat's yaw (column 6) turns without end stops
+    assert np.all(hexapod >= LOWER[:5]) and np.all(hexapod <= UPPER[:5])
 
 
 def test_the_cueing_manager_survives_random_datagrams(tmp_path):

@@ -18,10 +18,15 @@ protocol (docs/sp7_protocol.md): 190-byte little-endian frames, magic 0x41545353
                  port to the request's source
   EE_TARGETS     x, y, z [m], roll, pitch, yaw [rad] and their rates, Q16.16: clamped into
                  the box and the speed limits, then followed along the motion envelope
-  JOINT_TARGETS  six crank angles and the seat yaw [rad]: executed through forward kinematics
-  MOTION_DATA    streamed to the connected client at 80 Hz (packet_id: a millisecond clock)
+  JOINT_TARGETS  six crank angles and the seat yaw [rad] and their rates: the cranks through
+                 forward kinematics and the box; the seat turns without end stops (multi-turn)
+                 and its rate is fed forward, as on the real controller
+  MOTION_DATA    streamed to the connected client at 80 Hz (packet_id: a millisecond clock);
+                 joint rates in rad/s except the seat's, which is in the real controller's
+                 unit: 625.3 x rad/s
   RESET, HALT, ZERO, DISCONNECT and the watchdog (no datagram for --watchdog s) send the
-  platform home to the zero pose (0, 0, 0.401 m) along a rate- and acceleration-limited path.
+  platform home to the controller's zero pose (0, 0, 0.401 m, every crank at 0; the seat to
+  its nearest whole turn) along a rate- and acceleration-limited path.
 
 outputs in DIR (written when the server stops: Ctrl-C, SIGTERM or --duration):
   platform.csv   t,x,y,z,roll,pitch,yaw: the true pose from the plant (m, rad)

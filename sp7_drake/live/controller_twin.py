@@ -2,9 +2,10 @@
 drives -> plant -> sensors), advanced by the caller to the wall clock.
 
 The follower (sp7_drake.live.follower) runs at the twin's command rate in the commanded box
-(the prescribed box shrunk by the pipeline's tracking margin) with the MCA's motion
-envelope as its speed and acceleration limits, so whatever targets arrive, the reference
-the drives get is one they can follow inside the box.
+(the prescribed box shrunk by the pipeline's tracking margin, widened to take in the
+controller's zero pose, 1 mm below it in heave; yaw unbounded: the seat turns without end
+stops) with the MCA's motion envelope as its speed and acceleration limits, so whatever
+targets arrive, the reference the drives get is one they can follow inside the box.
 """
 
 from __future__ import annotations
@@ -25,6 +26,31 @@ from sp7_drake.twin.simulate import initial_state
 
 COMMAND_RATE_HZ = 250.0
 """The controller twin's IK and follower rate [Hz] (targets arrive at ~60 Hz)."""
+HOME_ALLOWANCE_M = 5e-4
+"""How far below the zero pose the controller twin still takes heave targets [m]: the real
+controller's own references at home (its IK of the Q16.16 zero pose, -7/65536 rad per crank)
+lie 14 to 30 um below 0.401 m."""
+YAW_BOUND_RAD = 32768.0
+"""The seat's yaw range in the follower [rad]: the most a Q16.16 field carries (~5200
+turns), i.e. no end stop."""
+
+
+def controller_box(commanded_workspace) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) (6) the controller twin holds targets in: the commanded box with its
+    heave range taken down to just below the controller's zero pose (0.401 m, 5 mm inside the
+    prescribed box: the controller's home, and where its clients start)."""
+    lower, upper = (np.array(b, dtype=float) for b in box_bounds(commanded_workspace))
+    home = np.array(ZERO_POSE)
+    home[2] -= HOME_ALLOWANCE_M
+    return np.minimum(lower, home), np.maximum(upper, ZERO_POSE)
+
+
+def follower_box(commanded_workspace) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) (6) of the controller twin's follower: controller_box with yaw
+    +-YAW_BOUND_RAD (no end stop)."""
+    lower, upper = controller_box(commanded_workspace)
+    lower[5], upper[5] = -YAW_BOUND_RAD, YAW_BOUND_RAD
+    return lower, upper
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,14 +75,15 @@ class ControllerTwin:
                  meshcat=None):
         self.parts = parts
         commanded = parts.commanded_mca
-        lower, upper = box_bounds(commanded.workspace)
+        lower, upper = follower_box(commanded.workspace)
+        box_lower, box_upper = controller_box(commanded.workspace)
         speed, acceleration = envelope_si(commanded.envelope)
         self.twin = MakeSp7Twin(None, parts.geometry, parts.actuators, parts.plant_options,
                                 parts.sensors, parts.config.seed, command_rate_hz)
         builder = DiagramBuilder()
         follower = builder.AddNamedSystem("target_follower", TargetFollower(
             follower_limits(speed, acceleration, lower, upper, 1.0 / command_rate_hz),
-            ZERO_POSE, self.twin.control_offset_s))
+            ZERO_POSE, self.twin.control_offset_s, (box_lower[5], box_upper[5])))
         twin = builder.AddNamedSystem("sp7_twin", self.twin.diagram)
         builder.Connect(follower.GetOutputPort("platform_target"),
                         twin.GetInputPort("platform_target"))
@@ -75,16 +102,39 @@ class ControllerTwin:
         self.set_goal(ZERO_POSE, np.zeros(6), 0.0)
         self.simulator.Initialize()
 
-    def set_goal(self, pose, twist, arrival_s: float) -> None:
-        """The follower moves toward pose (6) carried by twist (6) from arrival_s [s]."""
+    def set_goal(self, pose, twist, arrival_s: float, joint_target: bool = False) -> None:
+        """The follower moves toward pose (6) carried by twist (6) from arrival_s [s]; a
+        joint target passes the seat's angle and rate as they are (sp7_drake.live.follower)."""
         self._follower.GetInputPort("goal").FixValue(
-            self._follower_context, goal_vector(pose, twist, arrival_s))
+            self._follower_context, goal_vector(pose, twist, arrival_s, joint_target))
+
+    def place(self, pose, seat_rate: float = 0.0) -> None:
+        """Before the first advance: the platform at rest at the task pose (6, yaw the
+        seat's, unbounded) with the seat turning at seat_rate [rad/s], the follower, the IK
+        and the drives holding it there; the goal is that pose."""
+        pose = np.asarray(pose, dtype=float)
+        initial_state(self.twin, self.parts.actuators, self.context, pose, seat_rate)
+        state = np.zeros(18)
+        state[0:6], state[12:18] = pose, pose
+        state[6 + 5] = seat_rate
+        self._follower_context.SetDiscreteState(state)
+        twist = np.zeros(6)
+        twist[5] = seat_rate
+        self.set_goal(pose, twist, self.time(), joint_target=True)
+        self.simulator.Initialize()
 
     def advance_to(self, t: float) -> None:
         self.simulator.AdvanceTo(t)
 
     def time(self) -> float:
         return self.context.get_time()
+
+    def joints(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(measured angles (7) [rad], rates (7) [rad/s], IK references (14)) now."""
+        port = self._twin_system.GetOutputPort
+        return (port("joint_positions").Eval(self._twin_context).copy(),
+                port("joint_velocities").Eval(self._twin_context).copy(),
+                port("joint_references").Eval(self._twin_context).copy())
 
     def status(self) -> TwinStatus:
         def out(name):

@@ -36,6 +36,13 @@ Q16 = 1 << 16
 ZERO_POSE = (0.0, 0.0, 0.401, 0.0, 0.0, 0.0)
 """The controller's zero pose [m, rad] (the lab's filtering.h SP7_ZERO_POSE; the real
 controller echoes it at rest): where a session starts and where the platform goes home."""
+SEAT_RATE_SCALE = 625.3
+"""The unit of MOTION_DATA's seat rate (jvel[6], the logs' qdot7): the real controller sends
+625.3 (+-0.6) x rad/s, the mean qdot7 over the slope of q7 on its 5 deg/s ramp
+(analyses/identify_drives.py). Its other rates are rad/s: the crank rates could not be
+checked (the cranks never moved in the logs), the reference rates jvelref equal what the
+client sent. The controller twin sends the same units, so that a client written against the
+real controller reads it unchanged."""
 _HEADER = struct.Struct("<IIH")
 _EE = struct.Struct("<6i6i")
 _JOINTS = struct.Struct("<7i7i")
@@ -181,8 +188,8 @@ class CommandReply:
 
 @dataclasses.dataclass(frozen=True)
 class MotionData:
-    """The controller's status stream. Joint values [rad, rad/s]; positions/velocities: the
-    echoed target."""
+    """The controller's status stream. Joint values [rad, rad/s] but jvel[6], the seat's
+    rate, in units of 1/SEAT_RATE_SCALE rad/s; positions/velocities: the echoed target."""
 
     sys_state: int
     motion_state: int

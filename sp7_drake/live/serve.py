@@ -24,30 +24,24 @@ import time
 
 import numpy as np
 
-from sp7_drake.live.controller_twin import ControllerTwin, TwinStatus
+from sp7_drake.live.controller import TwinController
+from sp7_drake.live.controller_twin import TwinStatus
 from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
-from sp7_drake.live.protocol import (Command, ControllerState, FrameError, MotionData,
-                                     MotionState, ZERO_POSE, encode_frame, from_q16,
-                                     to_q16)
-from sp7_drake.live.session import (WATCHDOG_S, ControllerSession, Event, Home, JointTarget,
-                                    Reply, SessionLimits, Target)
+from sp7_drake.live.protocol import FrameError
+from sp7_drake.live.session import WATCHDOG_S, Event
 from sp7_drake.live.udp import bound_socket, drain, send
-from sp7_drake.mca.params import box_bounds, envelope_si
+from sp7_drake.mca.params import box_bounds
 from sp7_drake.mca.summary import POSE_AXES
-from sp7_drake.mechanism.geometry import leg_vectors
-from sp7_drake.mechanism.kinematics import forward_kinematics
 from sp7_drake.outputs import json_safe
 
 MOTION_PERIOD_S = 0.0125
 """MOTION_DATA period of the real controller [s] (80 Hz, docs/sp7_protocol.md section 6)."""
-HOME_TOLERANCE = 1e-5
-"""Distance [m, rad] per axis within which the platform target counts as at the zero pose."""
 WARM_UP_S = 0.2
 """Simulated time the twin runs at rest before it serves [s] (its clock starts there)."""
 DATAGRAMS_PER_PASS = 64
 """Datagrams handled between two looks at the clock (the rest wait in the socket)."""
-NEW_TARGET_S = 0.1
-"""How long after a target MOTION_DATA reports NEW_EE_TARGET / NEW_JOINT_TARGET [s]."""
+HEXAPOD_AXES = 5
+"""The box verdict's axes: x, y, z, roll, pitch (the seat's yaw has no end stop)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,14 +62,10 @@ class TwinServer:
         self.options = options
         self.parts = parts
         self.clock = clock
-        self.twin = ControllerTwin(parts, options.command_rate_hz, meshcat)
-        lower, upper = box_bounds(parts.commanded_mca.workspace)
-        speed, _ = envelope_si(parts.commanded_mca.envelope)
-        self.session = ControllerSession(
-            SessionLimits(tuple(lower), tuple(upper), tuple(speed)), options.watchdog_s)
-        self._legs = leg_vectors(parts.geometry)
-        # Compile the forward kinematics now, not at the first JOINT_TARGETS of a session.
-        forward_kinematics(self._legs, np.zeros((1, 7)), np.array(ZERO_POSE))
+        self.controller = TwinController(parts, options.command_rate_hz, options.watchdog_s,
+                                         meshcat)
+        self.twin = self.controller.twin
+        self.session = self.controller.session
         self._box = box_bounds(parts.mca.workspace)   # the prescribed box, judged on the true pose
         self.out = out
         # The socket and logs opened so far are closed if a later one cannot be opened.
@@ -96,84 +86,26 @@ class TwinServer:
             opened.callback(self._events.close)
             self._opened = opened.pop_all()
         self._events_logged = 0
-        self.counts = {"datagrams": 0, "targets": 0, "motion_data_sent": 0, "replies": 0,
-                       "home_requests": 0}
+        self.counts = {"datagrams": 0, "motion_data_sent": 0, "replies": 0}
         self.late_steps = 0
         self.steps = 0
         self.worst_lateness_s = 0.0
-        self._echo = struct.pack("<6i6i", *to_q16(ZERO_POSE), *[0] * 6)
-        self._last_target_kind: Command | None = None
-        self._last_target_t = -math.inf
-        self._homing = False
-        self._goal = np.array(ZERO_POSE)
-        self._previous_fk: tuple[np.ndarray, float] | None = None
         self._max_beyond = np.full(6, -np.inf)
+        self._yaw_range = [math.inf, -math.inf]
         self.started_monotonic = None
 
     # --- datagrams -------------------------------------------------------------------
     def handle(self, data: bytes, source, now: float) -> None:
         self.counts["datagrams"] += 1
-        first_event = len(self.session.events)
-        actions = self.session.receive(data, source, now)
-        for action in actions:
-            if isinstance(action, Reply):
-                send(self.sock, action.data, action.destination)
-                self.counts["replies"] += 1
-            elif isinstance(action, Target):
-                self._execute(action.pose, action.twist, now)
-                self._note_target(data, Command.EE_TARGETS, now)
-            elif isinstance(action, JointTarget):
-                self._joint_target(action, data, source, now)
-            elif isinstance(action, Home):
-                self.counts["home_requests"] += 1
-                self._go_home(now)
-        self._log_target(source, now, actions, first_event)
+        handled = self.controller.handle(data, source, now)
+        for reply in handled.replies:
+            send(self.sock, reply.data, reply.destination)
+            self.counts["replies"] += 1
+        if handled.target is not None:
+            record = handled.target
+            self._targets.row([now, record.packet_id, record.command, endpoint_text(source),
+                               record.outcome, *record.values, *[""] * (14 - len(record.values))])
         self._flush_events()
-
-    def _joint_target(self, action: JointTarget, data, source, now) -> None:
-        poses, converged, _ = forward_kinematics(
-            self._legs, np.array(action.positions)[None, :], self._goal)
-        if not converged[0] or not np.all(np.isfinite(poses[0])):
-            self.session.reject(now, "joint targets without a forward-kinematics solution",
-                                source)
-            return
-        pose = self.session.limit_pose(poses[0], now, source)
-        twist = np.zeros(6)
-        if self._previous_fk is not None and 0.0 < now - self._previous_fk[1] < 0.1:
-            twist = (pose - self._previous_fk[0]) / (now - self._previous_fk[1])
-        self._previous_fk = (pose, now)
-        self._execute(pose, twist, now)
-        self._note_target(data, Command.JOINT_TARGETS, now)
-
-    def _execute(self, pose, twist, now) -> None:
-        self.counts["targets"] += 1
-        self._homing = False
-        self._goal = np.array(pose, dtype=float)
-        self.twin.set_goal(pose, twist, now)
-
-    def _note_target(self, data, kind, now) -> None:
-        # The real controller echoes the first 48 bytes of the last target's payload.
-        self._echo = bytes(data[10:58])
-        self._last_target_kind, self._last_target_t = kind, now
-
-    def _go_home(self, now) -> None:
-        self._homing = True
-        self._previous_fk = None
-        self._goal = np.array(ZERO_POSE)
-        self.twin.set_goal(ZERO_POSE, np.zeros(6), now)
-
-    def _log_target(self, source, now, actions, first_event) -> None:
-        frame = self.session.last_frame
-        if frame is None or frame.command not in (Command.EE_TARGETS, Command.JOINT_TARGETS):
-            return
-        executed = any(isinstance(a, (Target, JointTarget)) for a in actions)
-        clamped = any(e.kind == "clamped" for e in self.session.events[first_event:])
-        outcome = "rejected" if not executed else ("clamped" if clamped else "executed")
-        count = 12 if frame.command == Command.EE_TARGETS else 14
-        values = from_q16(struct.unpack_from(f"<{count}i", frame.payload))
-        self._targets.row([now, frame.packet_id, Command(frame.command).name,
-                           endpoint_text(source), outcome,
-                           *values, *[""] * (14 - count)])
 
     def _flush_events(self) -> None:
         for event in self.session.events:
@@ -183,27 +115,7 @@ class TwinServer:
 
     # --- the loop --------------------------------------------------------------------
     def motion_data(self, status: TwinStatus, now_ms: int) -> bytes:
-        if self._homing and np.all(np.abs(status.platform_target[:6] - ZERO_POSE)
-                                   < HOME_TOLERANCE):
-            self._homing = False
-        if self._homing:
-            motion = MotionState.ZEROING
-        elif self.session.client is not None and \
-                status.t - self._last_target_t < NEW_TARGET_S and self._last_target_kind:
-            motion = (MotionState.NEW_EE_TARGET if self._last_target_kind == Command.EE_TARGETS
-                      else MotionState.NEW_JOINT_TARGET)
-        else:
-            motion = MotionState.IDLE
-        echo = from_q16(struct.unpack("<12i", self._echo))
-        data = MotionData(
-            sys_state=int(ControllerState.RUNNING), motion_state=int(motion),
-            drive_state=tuple(int(f) & 0xFFFF for f in status.drive_flags),
-            jpos=tuple(status.joint_positions), jvel=tuple(status.joint_velocities),
-            ik_state=0 if status.ik_status == 0 else 1, fk_state=0,
-            jposref=tuple(status.joint_references[:7]),
-            jvelref=tuple(status.joint_references[7:]),
-            positions=tuple(echo[:6]), velocities=tuple(echo[6:]))
-        return encode_frame(now_ms, Command.MOTION_DATA, data.payload())
+        return self.controller.motion_data(status, now_ms)
 
     def _log(self, status: TwinStatus) -> None:
         self._platform.row([status.t, *status.platform_pose])
@@ -212,6 +124,8 @@ class TwinServer:
         lower, upper = self._box
         self._max_beyond = np.maximum(self._max_beyond, np.maximum(
             status.platform_pose - upper, lower - status.platform_pose))
+        yaw = float(status.platform_pose[5])
+        self._yaw_range = [min(self._yaw_range[0], yaw), max(self._yaw_range[1], yaw)]
 
     def run(self, stop=lambda: False) -> dict:
         """Serve until stop() is true or the duration is over; returns the summary."""
@@ -243,10 +157,7 @@ class TwinServer:
                 for data, source in drain(self.sock, DATAGRAMS_PER_PASS):
                     self.handle(data, source, self.clock() - start)
                 now = self.clock() - start
-                for action in self.session.tick(now):
-                    if isinstance(action, Home):
-                        self.counts["home_requests"] += 1
-                        self._go_home(now)
+                self.controller.tick(now)
                 self._flush_events()
                 if now < next_sim:
                     continue
@@ -303,14 +214,16 @@ class TwinServer:
                          "worst_lateness_ms": 1e3 * self.worst_lateness_s},
             "datagrams": self.counts["datagrams"],
             "session": dict(self.session.counts),
-            "targets_executed": self.counts["targets"],
+            "targets_executed": self.controller.targets_executed,
             "targets_logged": self._targets.rows,
             "replies_sent": self.counts["replies"],
             "motion_data_sent": self.counts["motion_data_sent"],
-            "home_requests": self.counts["home_requests"],
+            "home_requests": self.controller.home_requests,
             "events": self._events_logged,
-            "true_pose_beyond_box_mm_deg": dict(zip(POSE_AXES, (beyond * axes_scale).tolist())),
-            "true_pose_inside_box": bool(np.all(beyond <= 0.0)),
+            "true_pose_beyond_box_mm_deg": dict(zip(POSE_AXES[:HEXAPOD_AXES],
+                                                    (beyond * axes_scale)[:HEXAPOD_AXES].tolist())),
+            "true_pose_inside_box": bool(np.all(beyond[:HEXAPOD_AXES] <= 0.0)),
+            "seat_yaw_range_deg": [math.degrees(y) for y in self._yaw_range],
         })
 
 

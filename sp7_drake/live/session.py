@@ -10,11 +10,17 @@ connected client, targets outside the box (clamped into it) and jumps faster tha
 platform's speed limits (clamped to them) are logged with the reason; a client silent for
 longer than the watchdog, RESET, HALT and ZERO send the platform home (to the zero pose along
 the twin's rate-limited path).
+
+The seat turns without end stops (the real controller took it to 300 deg on JOINT_TARGETS):
+a joint target's yaw is not clamped; an EE target's yaw is clamped into the box's yaw range
+modulo a turn, taken on the turn nearest the last target (so the seat never unwinds a turn
+on an EE target); home is the zero pose on the whole turn nearest the seat.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -66,9 +72,23 @@ class JointTarget:
 
 @dataclasses.dataclass(frozen=True)
 class Home:
-    """Bring the platform back to the zero pose (rate- and acceleration-limited)."""
+    """Bring the platform back to the zero pose (rate- and acceleration-limited): pose is the
+    zero pose with the seat on its nearest whole turn."""
 
     reason: str
+    pose: tuple[float, ...] = ZERO_POSE
+
+
+def nearest_turn(yaw: float) -> float:
+    """The whole turn (a multiple of 2 pi) nearest yaw [rad]."""
+    return 2.0 * math.pi * round(yaw / (2.0 * math.pi))
+
+
+def home_pose(yaw: float) -> np.ndarray:
+    """The zero pose with the seat on the whole turn nearest yaw [rad]."""
+    pose = np.array(ZERO_POSE)
+    pose[5] = nearest_turn(yaw)
+    return pose
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,6 +112,21 @@ class ControllerSession:
         self.counts = {"accepted": 0, "rejected": 0}
         self.last_frame: Frame | None = None    # the last datagram received, if it decoded
         self._last_target: tuple[np.ndarray, float] | None = None
+        self._home = np.array(ZERO_POSE)
+
+    def place(self, pose, now: float) -> None:
+        """The platform is at pose (6) at time now: targets are checked from there and home
+        is the zero pose on the seat's nearest turn (a replay starting mid-session)."""
+        pose = np.array(pose, dtype=float)
+        self._last_target = (pose, now)
+        self._home = home_pose(pose[5])
+
+    def _homing(self, now: float, reason: str) -> Home:
+        """Home from the last target (or the last home): the new last target."""
+        yaw = self._last_target[0][5] if self._last_target is not None else self._home[5]
+        self._home = home_pose(yaw)
+        self._last_target = (self._home.copy(), now)
+        return Home(reason, tuple(self._home))
 
     def _event(self, now, kind, detail, source=None):
         self.events.append(Event(now, kind, detail, source))
@@ -125,11 +160,10 @@ class ControllerSession:
             self._event(now, "command", command.name, source)
         if command == Command.DISCONNECT:
             self._event(now, "disconnected", "DISCONNECT", source)
-            self.client, self._last_target = None, None
-            actions.append(Home("DISCONNECT"))
+            self.client = None
+            actions.append(self._homing(now, "DISCONNECT"))
         elif command in (Command.RESET, Command.HALT, Command.ZERO):
-            self._last_target = (np.array(ZERO_POSE), now)
-            actions.append(Home(command.name))
+            actions.append(self._homing(now, command.name))
             self._event(now, "home", command.name, source)
         elif command == Command.EE_TARGETS:
             actions += self._ee_target(frame, now, source)
@@ -146,7 +180,7 @@ class ControllerSession:
             return [self._reply(frame, source, ReplyCode.UNABLE)]
         self.counts["accepted"] += 1
         if self.client is None:  # a new session starts from the platform's zero pose
-            self._last_target = (np.array(ZERO_POSE), now)
+            self._last_target = (self._home.copy(), now)
         self.client, self.last_heard = source, now
         self._event(now, "connected", "CONNECT", source)
         return [self._reply(frame, source, ReplyCode.OK)]
@@ -162,22 +196,41 @@ class ControllerSession:
         return [Target(tuple(pose), tuple(target.velocities), frame.packet_id)]
 
     def limit_pose(self, pose: np.ndarray, now: float, source=None) -> np.ndarray:
-        """pose (6) clamped into the box, then to the speed limits from the last executed
-        target (each clamp logged); it becomes the last executed target."""
+        """An EE target's pose (6) clamped into the box (yaw modulo a turn, on the turn
+        nearest the last target), then to the speed limits from the last executed target
+        (each clamp logged); it becomes the last executed target."""
         lower, upper = np.array(self.limits.lower), np.array(self.limits.upper)
         inside = np.clip(pose, lower, upper)
-        if np.any(inside != pose):
-            axes = [a for a, bad in zip("x y z roll pitch yaw".split(), inside != pose) if bad]
+        self._log_clamp(now, source, inside != pose)
+        reference = self._last_target[0][5] if self._last_target is not None else self._home[5]
+        inside[5] += nearest_turn(reference - inside[5])
+        return self._speed_limited(inside, now, source)
+
+    def limit_joint_pose(self, pose: np.ndarray, now: float, source=None) -> np.ndarray:
+        """A joint target's task pose (6): the hexapod's axes clamped into the box, the
+        seat's yaw as it is (no end stop), then the speed limits (each clamp logged); it
+        becomes the last executed target."""
+        lower, upper = np.array(self.limits.lower), np.array(self.limits.upper)
+        inside = pose.copy()
+        inside[:5] = np.clip(pose[:5], lower[:5], upper[:5])
+        self._log_clamp(now, source, inside != pose)
+        return self._speed_limited(inside, now, source)
+
+    def _log_clamp(self, now, source, clamped: np.ndarray) -> None:
+        if np.any(clamped):
+            axes = [a for a, bad in zip("x y z roll pitch yaw".split(), clamped) if bad]
             self._event(now, "clamped", f"target outside the box in {', '.join(axes)}", source)
+
+    def _speed_limited(self, pose: np.ndarray, now: float, source) -> np.ndarray:
         if self._last_target is not None:
             previous, then = self._last_target
             step = np.array(self.limits.speed) * (max(now - then, 0.0) + JITTER_S)
-            limited = np.clip(inside, previous - step, previous + step)
-            if np.any(limited != inside):
+            limited = np.clip(pose, previous - step, previous + step)
+            if np.any(limited != pose):
                 self._event(now, "clamped", "target jumps faster than the speed limits", source)
-            inside = limited
-        self._last_target = (inside, now)
-        return inside
+            pose = limited
+        self._last_target = (pose, now)
+        return pose
 
     def reject(self, now: float, reason: str, source=None) -> None:
         """Count and log a datagram the caller could not execute after all (e.g. joint
@@ -191,6 +244,6 @@ class ControllerSession:
                 now - self.last_heard > self.watchdog_s:
             self._event(now, "disconnected", f"watchdog: nothing for {self.watchdog_s:g} s",
                         self.client)
-            self.client, self._last_target = None, None
-            return [Home("watchdog")]
+            self.client = None
+            return [self._homing(now, "watchdog")]
         return []

@@ -74,6 +74,11 @@ class InverseKinematics(LeafSystem):
         # Load the compiled kernels now, not in the first simulated step.
         ik_command(legs, np.r_[initial_pose, np.zeros(6)], np.zeros(14))
 
+    def set_command(self, context, command: np.ndarray) -> None:
+        """Presets the joint command (14): angles [rad], rates [rad/s]."""
+        context.get_mutable_discrete_state(self._command).set_value(
+            np.asarray(command, dtype=float))
+
     def _update(self, context, discrete_state):
         ik_update(self._legs, self._reference.Eval(context),
                   discrete_state.get_mutable_value(self._command),

@@ -34,3 +34,18 @@ def joint_rates(legs: LegVectors, pose: np.ndarray, twist: np.ndarray,
         out[i] = acc / jq[i]
     out[6] = twist[5]
     return out
+
+
+def task_rates(legs: LegVectors, pose: np.ndarray, cranks: np.ndarray,
+               rates: np.ndarray) -> np.ndarray:
+    """The inverse of joint_rates: task rates (6) = (vx, vy, vz [m/s], roll_rate,
+    pitch_rate, yaw_rate [rad/s]) of task pose (6) at crank angles (6) moving with joint
+    rates (7) (crank_0..5, seat_yaw [rad/s]). The hexapod's own yaw rate, zero for rates
+    that joint_rates could give, is added to the seat's."""
+    pose = np.asarray(pose, dtype=float).copy()
+    pose[5] = 0.0
+    jx, jq = jacobians(legs, pose, np.ascontiguousarray(cranks, dtype=float))
+    velocity = np.linalg.solve(jx, jq * np.asarray(rates[:6], dtype=float))
+    e = angular_velocity_map(pose[3], pose[4], 0.0)
+    euler = np.linalg.solve(e, velocity[3:6])
+    return np.concatenate([velocity[0:3], euler[0:2], [euler[2] + float(rates[6])]])

@@ -49,20 +49,31 @@ class TwinRun:
         return self.simulated_s / self.wall_time_s
 
 
-def initial_state(twin: Sp7Twin, actuators: ActuatorParams, root_context) -> None:
-    """The plant at rest at the twin's initial pose, the drives already holding it (the
-    twin may sit inside a larger Diagram: root_context is that Diagram's)."""
+def initial_state(twin: Sp7Twin, actuators: ActuatorParams, root_context,
+                  pose: np.ndarray | None = None, seat_rate: float = 0.0) -> None:
+    """The plant at the task pose (6; default the twin's initial pose, yaw the seat's,
+    unbounded), at rest but for the seat turning at seat_rate [rad/s], the IK commanding it
+    and the drives already holding it (the twin may sit inside a larger Diagram: root_context
+    is that Diagram's)."""
     plant = twin.plant
-    joints, _ = inverse_kinematics(leg_vectors(twin.geometry), twin.initial_pose)
+    pose = np.array(twin.initial_pose if pose is None else pose, dtype=float)
+    joints, _ = inverse_kinematics(leg_vectors(twin.geometry), pose)
     plant_context = plant.GetMyMutableContextFromRoot(root_context)
-    set_joint_pose(plant, plant_context, twin.initial_pose, joints[0])
+    set_joint_pose(plant, plant_context, pose, joints[0])
     set_reflected_inertia(plant, plant_context, actuators)
     hold, _ = holding_torques(plant, plant_context)
+    seat = plant.GetJointByName("seat_yaw")
+    seat.set_angular_rate(plant_context, seat_rate)
+    command = np.concatenate([joints[0], np.zeros(7)])
+    command[13] = seat_rate
+    ik = twin.diagram.GetSubsystemByName("ik")
+    ik.set_command(ik.GetMyMutableContextFromRoot(root_context), command)
     drives = twin.diagram.GetSubsystemByName("joint_drives")
     drives_context = drives.GetMyMutableContextFromRoot(root_context)
     ki = drive_arrays(actuators).ki
     drives.set_integral(drives_context, np.divide(hold, ki, out=np.zeros(7), where=ki > 0))
     drives.set_torque(drives_context, hold)
+    drives.set_command(drives_context, command)
 
 
 LOGGED_PORTS = {
