@@ -6,8 +6,8 @@ import argparse
 import signal
 import sys
 
-from sp7_drake.cli import (autotune, cue, doe, kinematics, mca, omct, perceive, serve_twin,
-                           simulate, sweep, tune, urdf, vive_eval, workspace)
+from sp7_drake.cli import (autotune, cue, doe, kinematics, mca, omct, perceive, replay,
+                           serve_twin, simulate, sweep, tune, urdf, vive_eval, workspace)
 from sp7_drake.cli.errors import EXIT_BAD_INPUT, bad_input_errors
 
 HANDLERS = {
@@ -17,7 +17,7 @@ HANDLERS = {
     "workspace": workspace.run, "urdf": urdf.run,
     "vive-eval": vive_eval.run, "perceive": perceive.run, "omct": omct.run, "tune": tune.run,
     "autotune": autotune.run, "doe": doe.run, "sweep": sweep.run,
-    "serve-twin": serve_twin.run, "cue": cue.run,
+    "serve-twin": serve_twin.run, "cue": cue.run, "replay": replay.run,
 }
 
 
@@ -26,7 +26,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="sp7", description="sp7-drake: simulate and verify the SP7 motion simulator.")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (mca, simulate, perceive, omct, tune, doe, autotune, sweep, serve_twin, cue,
-                   kinematics, workspace, urdf, vive_eval):
+                   replay, kinematics, workspace, urdf, vive_eval):
         module.add_parser(sub)
     return parser
 
