@@ -86,3 +86,28 @@ def test_tuning_presets_are_judged_and_comfort_is_the_quietest(tmp_path):
     comfort, car = sets.index("comfort"), sets.index("car")
     assert np.all(table[comfort, :, 1] < table[car, :, 1])  # less of the box on every motion
     assert (tmp_path / "tuning_presets.csv").read_text().startswith("set,motion,")
+
+
+def test_identify_drives_quick_recovers_the_shipped_seat_loop(tmp_path):
+    result = load("identify_drives").main(["--out", str(tmp_path), "--quick"])
+    fit = result["servo_fit"]["parameters"]
+    assert 1.6 < fit["velocity_feedforward"] < 2.0  # the real axis leads: feed-forward > 1
+    assert result["servo_fit"]["rms_deg"] < 0.05
+    assert result["shipped_seat"]["rms_deg"] < 0.05
+    assert "pid_fit" not in result  # the quick mode skips the slow fits
+    assert (tmp_path / "identification.json").stat().st_size > 100
+    assert (tmp_path / "identification.png").stat().st_size > 10_000
+
+
+def test_yaw_overshoot_quick_grows_with_speed_and_the_twin_agrees(tmp_path):
+    result = load("yaw_overshoot").main(["--out", str(tmp_path), "--quick",
+                                         "--twin-check", "45", "0"])
+    ramps = sorted((r for r in result["table"] if r["profile"] == "ramp"),
+                   key=lambda r: (r["hold_s"], r["speed_deg_s"]))
+    for slower, faster in zip(ramps, ramps[1:]):
+        if slower["hold_s"] == faster["hold_s"] and slower["hold_s"] > 0:
+            assert faster["overshoot_deg"] > slower["overshoot_deg"]
+    check = result["twin_check"]
+    assert abs(check["model_deg"] - check["twin_deg"]) < 0.1, check
+    assert check["rms_difference_deg"] < 0.1, check
+    assert (tmp_path / "yaw_overshoot.csv").read_text().startswith("profile,speed_deg_s")
