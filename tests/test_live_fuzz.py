@@ -265,6 +265,10 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
     events = csv_rows(out / "events.csv")
     assert sum(e["kind"] == "rejected" for e in events) == \
         s["plugin_invalid"] + s["control_invalid"] + s["controller_invalid"]
-    assert resampled > 500 and s["sessions"] >= 5 and len(targets) > 100
+    assert resampled > 500 and s["sessions"] >= 5
+    # It streamed targets between the fuzz (how many depends on how fast this machine runs
+    # the batches: at 60 Hz, not per datagram) and the controller got what it sent.
+    assert len(targets) > 20 and len(targets) >= 0.9 * s["targets_sent"], \
+        (len(targets), s["targets_sent"])
     poses = np.array(targets)
     assert np.all(poses >= LOWER) and np.all(poses <= UPPER)
