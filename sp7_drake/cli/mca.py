@@ -1,4 +1,4 @@
-"""`sp7 mca` (the classical MCA on a vehicle motion) and `sp7 scenarios` (the built-in motions).
+"""`sp7 mca` (the motion cueing, classical or MPC, on a vehicle motion) and `sp7 scenarios` (the built-in motions).
 
 `run_mca_job` is the one path of an MCA-only run: `sp7 mca` and `sp7 simulate` on the
 MCA-only pipeline both call it.
@@ -23,16 +23,19 @@ outputs in DIR:
                   tilt_pitch: one row per MCA sample; m, rad (Drake RollPitchYaw), m/s, rad/s
   summary.json    realtime_factor, duration, samples, peak use of each workspace axis [%],
                   peak tilt rate [deg/s] and acceleration [deg/s^2], tilt limiter activity,
-                  input gaps
+                  input gaps; with --cueing mpc/mpc-preview an `mpc` block (per-sample step
+                  time percentiles [ms], solver iterations and statuses, fallbacks to the
+                  previous plan, active constraints)
   *.png           input vs reference per axis, tilt against its limits, workspace use
 """
 
 
 def add_parser(subparsers) -> None:
     mca = subparsers.add_parser(
-        "mca", help="run the classical motion cueing algorithm on a vehicle motion",
-        description="Run the classical washout MCA (a Drake Diagram) on a recorded or "
-                    "synthetic vehicle motion and write the platform reference.",
+        "mca", help="run the motion cueing (classical washout or MPC) on a vehicle motion",
+        description="Run the motion cueing (a Drake Diagram: the classical washout MCA, or "
+                    "the model-predictive cueing with --cueing) on a recorded or synthetic "
+                    "vehicle motion and write the platform reference.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     source = mca.add_mutually_exclusive_group(required=True)
     source.add_argument("input", nargs="?", type=pathlib.Path, metavar="INPUT",
@@ -43,6 +46,7 @@ def add_parser(subparsers) -> None:
                           "params/classical_mca.yaml)")
     add_motion_options(mca)
     add_perception_option(mca)
+    add_cueing_options(mca)
     mca.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
                      help="folder for reference.csv, summary.json and the figures")
     add_force_option(mca)
@@ -68,6 +72,35 @@ def add_perception_option(parser) -> None:
     parser.add_argument("--perception", type=pathlib.Path, metavar="FILE",
                         help="vestibular models and thresholds of the cueing judge "
                              "(default: the built-in ones, params/perception.yaml)")
+
+
+def add_cueing_options(parser) -> None:
+    """--cueing classical|mpc|mpc-preview and --mpc-params FILE."""
+    parser.add_argument("--cueing", choices=("classical", "mpc", "mpc-preview"),
+                        default="classical",
+                        help="the cueing algorithm: the classical washout (default), the "
+                             "model-predictive cueing with the vehicle's motion predicted "
+                             "(mpc), or knowing its future from the file (mpc-preview, "
+                             "offline only)")
+    parser.add_argument("--mpc-params", type=pathlib.Path, metavar="FILE",
+                        help="MPC parameter YAML for --cueing mpc or mpc-preview (fields "
+                             "missing from it keep the defaults of params/mpc.yaml)")
+
+
+def load_cueing(args, perception, geometry=None):
+    """The sp7_drake.mca.pipeline.Cueing of --cueing / --mpc-params (None: classical)."""
+    from sp7_drake.mca.pipeline import Cueing
+
+    if args.cueing == "classical":
+        if args.mpc_params is not None:
+            raise ArgumentError("--mpc-params needs --cueing mpc or mpc-preview")
+        return None
+    from sp7_drake.mechanism.geometry import Sp7Geometry
+    from sp7_drake.mpc.params import MpcParams, load_mpc_params
+
+    mpc = load_mpc_params(args.mpc_params) if args.mpc_params is not None else MpcParams()
+    seat = (geometry or Sp7Geometry()).seat_height_m
+    return Cueing(args.cueing, mpc, perception, seat + perception.head.height_above_seat_m)
 
 
 def load_perception(args):
@@ -97,7 +130,7 @@ def check_scenario(name: str | None) -> None:
 
 def run_mca_job(params, motion, tail_s: float, duration_s: float | None,
                 out: pathlib.Path, extra: dict | None = None, owner: str = "mca",
-                perception=None, meshcat=None, tuner=None) -> int:
+                perception=None, meshcat=None, tuner=None, cueing=None) -> int:
     """The MCA alone on motion (plus tail_s of rest, cut to duration_s if given), writing
     reference.csv, summary.json, the figures and the cueing judge's files into out, all or
     nothing (perception: PerceptionParams, default the built-in ones). meshcat: draw the
@@ -115,8 +148,11 @@ def run_mca_job(params, motion, tail_s: float, duration_s: float | None,
     if duration_s is not None:
         values = values[:int(round(duration_s * fs))]
     run = simulate_mca(params, values, t0=float(motion.t[0]), meshcat=meshcat,
-                       realtime_rate=1.0 if meshcat is not None else 0.0, on_sample=tuner)
-    extra = {"input_gaps": gap_summary(motion), **(extra or {})}
+                       realtime_rate=1.0 if meshcat is not None else 0.0, on_sample=tuner,
+                       cueing=cueing)
+    extra = {"input_gaps": gap_summary(motion), "cueing": run.cueing, **(extra or {})}
+    if run.mpc is not None:
+        extra["mpc"] = run.mpc
     if tuner is not None:
         extra["live_tuning"] = tuner.summary()
     with staged_output(out, owner) as stage:
@@ -126,6 +162,11 @@ def run_mca_job(params, motion, tail_s: float, duration_s: float | None,
           f"simulated at {summary['realtime_factor']:.0f}x real time")
     print("peak workspace use [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in use.items()))
     print(perception_line(summary["perception"]))
+    if run.mpc is not None:
+        steps = run.mpc["step_ms"]
+        print(f"{run.cueing}: step median {steps['p50']:.2f} ms, p99 {steps['p99']:.2f} ms, "
+              f"{run.mpc['fallbacks']} fallbacks to the previous plan in {run.mpc['solves']} "
+              "samples")
     print(f"wrote {out}/reference.csv, vehicle.csv, perception.csv, summary.json, "
           "input_vs_reference.png, tilt.png, workspace_use.png, perception.png")
     return 0
@@ -143,8 +184,10 @@ def run(args) -> int:
     fs = params.sample_rate_hz
     motion = make_scenario(args.scenario, fs) if args.scenario is not None else \
         load_motion(args.input, args, fs)
+    perception = load_perception(args)
+    cueing = load_cueing(args, perception)
     return run_mca_job(params, motion, args.tail or 0.0, None, args.out,
-                       perception=load_perception(args))
+                       perception=perception, cueing=cueing)
 
 
 def run_scenarios(_args) -> int:

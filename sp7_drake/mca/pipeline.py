@@ -1,4 +1,5 @@
-"""The MCA-only pipeline as one Diagram: vehicle-motion samples -> classical MCA -> loggers.
+"""The MCA-only pipeline as one Diagram: vehicle-motion samples -> the cueing (classical MCA
+or MPC, sp7_drake.mpc) -> loggers.
 
 Builds, never simulates (sp7_drake.mca.simulate runs it).
 """
@@ -23,6 +24,29 @@ class McaPipeline:
     diagram: Diagram
     reference_log: VectorLogSink
     tilt_log: VectorLogSink
+    mpc: object = None   # the MpcController of an MPC cueing (its statistics), else None
+
+
+@dataclasses.dataclass(frozen=True)
+class Cueing:
+    """Which cueing runs: kind one of sp7_drake.mpc.system.CUEING; for the MPC its parameters,
+    the judge's models it predicts with and the head's height above the platform [m]."""
+
+    kind: str = "classical"
+    mpc: object = None
+    perception: object = None
+    head_above_platform_m: float = 0.0
+
+
+def make_cueing(params: ClassicalMcaParams, cueing: Cueing | None, vehicle_motion=None):
+    """The cueing Diagram with the classical MCA's ports (vehicle_motion for mpc-preview)."""
+    if cueing is None or cueing.kind == "classical":
+        return MakeClassicalMca(params)
+    from sp7_drake.mpc.system import MakeMpcMca
+
+    preview = vehicle_motion if cueing.kind == "mpc-preview" else None
+    return MakeMpcMca(cueing.mpc, params, cueing.perception, cueing.head_above_platform_m,
+                      preview=preview)
 
 
 def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
@@ -35,13 +59,14 @@ def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
 
 
 def MakeMcaPipeline(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
-                    meshcat=None) -> McaPipeline:
-    """Source of vehicle_motion (K, 6) at params' rate -> MCA -> reference and tilt loggers;
-    with meshcat (the caller's), the reference is drawn there as the platform's ghost."""
+                    meshcat=None, cueing: Cueing | None = None) -> McaPipeline:
+    """Source of vehicle_motion (K, 6) at params' rate -> the cueing (default the classical
+    MCA) -> reference and tilt loggers; with meshcat (the caller's), the reference is drawn
+    there as the platform's ghost."""
     dt = 1.0 / params.sample_rate_hz
     builder = DiagramBuilder()
     source = builder.AddNamedSystem("vehicle_motion", motion_source(vehicle_motion, dt))
-    mca = builder.AddNamedSystem("mca", MakeClassicalMca(params))
+    mca = builder.AddNamedSystem("mca", make_cueing(params, cueing, vehicle_motion))
     builder.Connect(source.get_output_port(), mca.GetInputPort("vehicle_motion"))
     reference_log = LogVectorOutput(mca.GetOutputPort("platform_reference"), builder, dt)
     reference_log.set_name("log_platform_reference")
@@ -57,4 +82,7 @@ def MakeMcaPipeline(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
                         ghost.GetInputPort("platform_reference"))
     diagram = builder.Build()
     diagram.set_name("sp7_mca")
-    return McaPipeline(diagram, reference_log, tilt_log)
+    controller = None
+    if cueing is not None and cueing.kind != "classical":
+        controller = mca.GetSubsystemByName("mpc_cueing").controller
+    return McaPipeline(diagram, reference_log, tilt_log, controller)

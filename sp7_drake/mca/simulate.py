@@ -23,6 +23,8 @@ class McaRun:
     sample_rate_hz: float           # MCA rate [Hz]
     build_time_s: float             # building the Diagram and Simulator [s]
     wall_time_s: float              # Simulator.AdvanceTo [s]
+    cueing: str = "classical"       # which cueing ran (sp7_drake.mpc.system.CUEING)
+    mpc: dict | None = None         # the MPC's solver statistics (MpcStatistics.summary)
 
     @property
     def duration_s(self) -> float:
@@ -37,13 +39,14 @@ class McaRun:
 
 def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
                  t0: float = 0.0, meshcat=None, realtime_rate: float = 0.0,
-                 on_sample=None) -> McaRun:
+                 on_sample=None, cueing=None) -> McaRun:
     """Run the MCA Diagram from rest on vehicle_motion (K, 6) sampled at params' rate.
 
     The input is held constant over each sample period (a zero-order hold centred on the
     sample times, so that the MCA's update at t_k reads exactly sample k). meshcat: draw the
     reference there; realtime_rate > 0 paces the run (1.0: wall-clock time); on_sample(diagram,
-    context), if given, is called half a sample before every update (live tuning).
+    context), if given, is called half a sample before every update (live tuning); cueing
+    (sp7_drake.mca.pipeline.Cueing): the MPC instead of the classical MCA.
     """
     u = np.asarray(vehicle_motion, dtype=float)
     if u.ndim != 2 or u.shape[1] != 6 or u.shape[0] < 1:
@@ -53,7 +56,7 @@ def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
     start = time.perf_counter()
     dt = 1.0 / params.sample_rate_hz
     k_count = u.shape[0]
-    pipeline = MakeMcaPipeline(params, u, meshcat)
+    pipeline = MakeMcaPipeline(params, u, meshcat, cueing)
     reference_log, tilt_log = pipeline.reference_log, pipeline.tilt_log
     simulator = Simulator(pipeline.diagram)
     simulator.set_target_realtime_rate(realtime_rate)
@@ -78,4 +81,6 @@ def simulate_mca(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
     return McaRun(t=t0 + np.arange(k_count) * dt, vehicle_motion=u,
                   platform_reference=reference, tilt=tilt,
                   sample_rate_hz=params.sample_rate_hz,
-                  build_time_s=built - start, wall_time_s=done - built)
+                  build_time_s=built - start, wall_time_s=done - built,
+                  cueing="classical" if cueing is None else cueing.kind,
+                  mpc=None if pipeline.mpc is None else pipeline.mpc.statistics.summary())
