@@ -111,3 +111,15 @@ def test_yaw_overshoot_quick_grows_with_speed_and_the_twin_agrees(tmp_path):
     assert abs(check["model_deg"] - check["twin_deg"]) < 0.1, check
     assert check["rms_difference_deg"] < 0.1, check
     assert (tmp_path / "yaw_overshoot.csv").read_text().startswith("profile,speed_deg_s")
+
+
+def test_mpc_cueing_quick_judges_every_cueing_inside_the_box(tmp_path):
+    result = load("mpc_cueing").main(["--out", str(tmp_path), "--quick"])
+    rows = result["rows"]
+    assert {r["cueing"] for r in rows} == {"classical", "mpc", "mpc-preview"}
+    for r in rows:
+        assert r["outside_box"] == 0, r
+        assert r["tilt_rate_deg_s"] <= 3.0 + 1e-6 and r["tilt_acceleration_deg_s2"] <= 0.3 + 1e-6
+    means = result["means"]
+    assert means["mpc-preview"]["specific_force"] < means["classical"]["specific_force"]
+    assert (tmp_path / "mpc_cueing.png").stat().st_size > 10_000

@@ -22,3 +22,11 @@ def test_bench_replay_short_run_reports_its_figures(capsys):
     assert figures["replay_over_rest"] > 0
     out = capsys.readouterr().out
     assert "replay / at rest" in out and "seat-axis model" in out
+
+
+def test_bench_mpc_short_run_reports_both_solvers(capsys):
+    figures = load("bench_mpc").main(["--seconds", "3"])
+    assert figures["mpc"]["fallbacks"] == 0 and figures["mpc"]["realtime"] > 0
+    assert figures["daqp_ms"] > 0 and figures["osqp_ms"] > 0
+    out = capsys.readouterr().out
+    assert "OSQP / DAQP" in out and "mpc-preview: step median" in out
