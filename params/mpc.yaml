@@ -34,10 +34,10 @@ washout:     # pull toward neutral (each term normalised by its limit)
                       # tilt is the only way to sustain a specific force
   onset: 0.05         # the onset rotation / half the box
   yaw: 5.0            # seat yaw / half its range: the canal punishes any return, so a
-                      # small weight left the seat turned (57 deg still 0.998 rad after 28 s)
+                      # small weight left the seat turned (57 deg still 0.998 rad after 30 s)
   acceleration: 0.001 # input effort / the envelope's acceleration (keeps the QP strictly convex)
   terminal: 10.0      # the state weights again at the horizon's end, x this: a cost-to-go that
-                      # makes a 2 s horizon wash out (yaw back from 57 deg to 7 deg in 28 s)
+                      # makes a 2 s horizon wash out (yaw back from 57 deg to 7 deg in 30 s)
 
 # The vehicle's motion over the horizon when its future is unknown: "decay" (from its present
 # value toward rest with decay_time_s) measured better than "hold" (held): the same
