@@ -269,3 +269,33 @@ def test_sp7_mca_refuses_bad_mpc_options_and_writes_nothing(tmp_path):
     result = sp7("mca", "--scenario", "braking", "--cueing", "oracle", "--out", out)
     assert result.returncode == 2 and "--cueing" in result.stderr
     assert not out.exists()
+
+
+def test_the_twin_runs_the_mpc_chosen_in_the_pipeline_yaml_inside_the_box(tmp_path):
+    import json
+
+    from conftest import sp7
+
+    pipeline = tmp_path / "twin.yaml"
+    pipeline.write_text((REPO / "diagrams" / "sp7_full.yaml").read_text()
+                        .replace("cueing: classical ", "cueing: mpc-preview ")
+                        .replace("../params/", str(REPO / "params") + "/"))
+    out = tmp_path / "run"
+    result = sp7("simulate", pipeline, "--scenario", "lane_change", "--duration", "3",
+                 "--out", out)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["cueing"] == "mpc-preview" and summary["mpc"]["fallbacks"] == 0
+    assert summary["limits_respected"], summary["verdicts"]
+
+
+def test_a_pipeline_with_an_unknown_cueing_is_refused_at_its_line(tmp_path):
+    from conftest import sp7
+
+    pipeline = tmp_path / "twin.yaml"
+    pipeline.write_text("pipeline: mca\ncueing: oracle\n")
+    out = tmp_path / "run"
+    result = sp7("simulate", pipeline, "--scenario", "braking", "--out", out)
+    assert result.returncode == 2
+    assert "twin.yaml:2" in result.stderr and "cueing" in result.stderr
+    assert not out.exists()

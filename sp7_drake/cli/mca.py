@@ -74,11 +74,14 @@ def add_perception_option(parser) -> None:
                              "(default: the built-in ones, params/perception.yaml)")
 
 
-def add_cueing_options(parser) -> None:
-    """--cueing classical|mpc|mpc-preview and --mpc-params FILE."""
+def add_cueing_options(parser, default: str | None = "classical") -> None:
+    """--cueing classical|mpc|mpc-preview and --mpc-params FILE (default None: the
+    pipeline YAML's choice)."""
     parser.add_argument("--cueing", choices=("classical", "mpc", "mpc-preview"),
-                        default="classical",
-                        help="the cueing algorithm: the classical washout (default), the "
+                        default=default,
+                        help=("the cueing algorithm (default: the pipeline's `cueing:`): "
+                              if default is None else "the cueing algorithm: ") +
+                             "the classical washout, the "
                              "model-predictive cueing with the vehicle's motion predicted "
                              "(mpc), or knowing its future from the file (mpc-preview, "
                              "offline only)")

@@ -11,7 +11,8 @@ import sys
 import numpy as np
 
 from sp7_drake.cli.errors import ArgumentError
-from sp7_drake.cli.mca import (add_force_option, add_perception_option, check_output_folder,
+from sp7_drake.cli.mca import (add_cueing_options, add_force_option, add_perception_option,
+                               check_output_folder,
                                check_scenario, load_perception, run_mca_job)
 from sp7_drake.cli.motion_input import (FORMAT_HELP, add_motion_options,
                                         check_motion_arguments, load_motion)
@@ -70,6 +71,7 @@ def _add_simulate_parser(subparsers) -> argparse.ArgumentParser:
                    help="where the button writes abstract.yaml and params.yaml (default: "
                         "OUT_tuning beside --out)")
     add_perception_option(p)
+    add_cueing_options(p, default=None)
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     add_force_option(p)
     return p
@@ -130,6 +132,21 @@ def _motion(parts, args, motion_path):
                        max_gap_s=source.max_gap_s or None)
 
 
+def _with_cueing(parts, args):
+    """parts with --cueing / --mpc-params in place of the pipeline's cueing and mpc_params."""
+    from sp7_drake.mpc.params import load_mpc_params
+
+    config = parts.config
+    if args.cueing is not None:
+        config = dataclasses.replace(config, cueing=args.cueing)
+    if args.mpc_params is not None:
+        if config.cueing == "classical":
+            raise ArgumentError("--mpc-params needs --cueing mpc or mpc-preview (or cueing: "
+                                "in the pipeline)")
+        return dataclasses.replace(parts, config=config, mpc=load_mpc_params(args.mpc_params))
+    return dataclasses.replace(parts, config=config)
+
+
 def run(args) -> int:
     from sp7_drake.outputs import staged_file, staged_output
     from sp7_drake.twin.pipeline import checked_drive_demand, load_pipeline_parts
@@ -146,8 +163,9 @@ def run(args) -> int:
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise ArgumentError(f"--duration must be a positive number of seconds, got "
                             f"{args.duration}")
-    parts = load_pipeline_parts(pipeline_path)
+    parts = _with_cueing(load_pipeline_parts(pipeline_path), args)
     perception = load_perception(args)
+    cueing = parts.cueing(perception)
     config, mca = parts.config, parts.mca
     fs = mca.sample_rate_hz
     if config.pipeline == "mca" and args.html is not None:
@@ -176,7 +194,7 @@ def run(args) -> int:
         tuner = _tuner(meshcat, mca, start_values, args) if start_values is not None else None
         return run_mca_job(mca, motion, tail, duration, args.out, {"pipeline": "mca"},
                            owner="simulate", perception=perception, meshcat=meshcat,
-                           tuner=tuner)
+                           tuner=tuner, cueing=cueing)
     demand = checked_drive_demand(parts)
     print(demand.line(), file=sys.stderr)
     values = np.vstack([motion.values, rest_motion(int(round(tail * fs)))])
@@ -190,8 +208,12 @@ def run(args) -> int:
                          log_rate_hz=config.log_rate_hz, sensors=parts.sensors,
                          seed=config.seed, meshcat=meshcat,
                          progress=progress_bar(sys.stderr),
-                         realtime_rate=1.0 if args.meshcat else 0.0, on_sample=tuner)
+                         realtime_rate=1.0 if args.meshcat else 0.0, on_sample=tuner,
+                         cueing=cueing)
     live = {"live_tuning": tuner.summary()} if tuner is not None else {}
+    live["cueing"] = config.cueing
+    if run_.mpc is not None:
+        live["mpc"] = run_.mpc
     with staged_output(args.out, "simulate") as stage:
         summary = write_twin_report(
             stage, mca, parts.actuators, run_, motion.source,

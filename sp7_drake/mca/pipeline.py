@@ -38,15 +38,24 @@ class Cueing:
     head_above_platform_m: float = 0.0
 
 
-def make_cueing(params: ClassicalMcaParams, cueing: Cueing | None, vehicle_motion=None):
-    """The cueing Diagram with the classical MCA's ports (vehicle_motion for mpc-preview)."""
+def make_cueing(params: ClassicalMcaParams, cueing: Cueing | None, vehicle_motion=None,
+                offset_s: float = 0.0):
+    """The cueing Diagram with the classical MCA's ports, first update at offset_s [s]
+    (vehicle_motion: the input samples, for mpc-preview)."""
     if cueing is None or cueing.kind == "classical":
-        return MakeClassicalMca(params)
+        return MakeClassicalMca(params, offset_s)
     from sp7_drake.mpc.system import MakeMpcMca
 
     preview = vehicle_motion if cueing.kind == "mpc-preview" else None
     return MakeMpcMca(cueing.mpc, params, cueing.perception, cueing.head_above_platform_m,
-                      preview=preview)
+                      offset_s, preview)
+
+
+def mpc_of(cueing_diagram):
+    """The MpcController inside a cueing Diagram of make_cueing, or None (classical)."""
+    if cueing_diagram.HasSubsystemNamed("mpc_cueing"):
+        return cueing_diagram.GetSubsystemByName("mpc_cueing").controller
+    return None
 
 
 def motion_source(values: np.ndarray, dt: float) -> TrajectorySource:
@@ -82,7 +91,4 @@ def MakeMcaPipeline(params: ClassicalMcaParams, vehicle_motion: np.ndarray,
                         ghost.GetInputPort("platform_reference"))
     diagram = builder.Build()
     diagram.set_name("sp7_mca")
-    controller = None
-    if cueing is not None and cueing.kind != "classical":
-        controller = mca.GetSubsystemByName("mpc_cueing").controller
-    return McaPipeline(diagram, reference_log, tilt_log, controller)
+    return McaPipeline(diagram, reference_log, tilt_log, mpc_of(mca))

@@ -14,6 +14,8 @@ speed or acceleration).
 import dataclasses
 
 CHANNEL_NAMES = ("fx", "fy", "fz", "wx", "wy", "wz")
+CUEING = ("classical", "mpc", "mpc-preview")
+"""The cueing algorithms of `--cueing` and the pipeline's `cueing:`."""
 PREDICTIONS = ("hold", "decay")
 
 

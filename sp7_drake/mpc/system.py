@@ -11,12 +11,8 @@ from sp7_drake.mca.packing import pack
 from sp7_drake.mca.params import ClassicalMcaParams
 from sp7_drake.mca.systems import MotionEnvelope
 from sp7_drake.mpc.controller import MpcController
-from sp7_drake.mpc.params import MpcParams
+from sp7_drake.mpc.params import CUEING, MpcParams  # noqa: F401  (CUEING: re-exported)
 from sp7_drake.perception.params import PerceptionParams
-
-CUEING = ("classical", "mpc", "mpc-preview")
-"""The cueing algorithms of `--cueing` and the pipeline's `cueing:`."""
-
 
 class MpcCueing(LeafSystem):
     """vehicle_motion (6) and the envelope's platform_reference (12, fed back) ->

@@ -48,7 +48,7 @@ from pydrake.systems.primitives import Demultiplexer, MatrixGain
 from sp7_drake.drives.joint_drives import JointDrives, joint_state_selector
 from sp7_drake.drives.params import ActuatorParams
 from sp7_drake.live.protocol import ZERO_POSE
-from sp7_drake.mca.builder import MakeClassicalMca
+from sp7_drake.mca.pipeline import make_cueing
 from sp7_drake.mca.params import ClassicalMcaParams, neutral_pose
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
 from sp7_drake.mechanism.ik_system import InverseKinematics
@@ -108,17 +108,21 @@ def _add_sensors(builder, plant, geometry, sensors: ViveParams, seed: int, joint
 def MakeSp7Twin(mca_params: ClassicalMcaParams | None, geometry: Sp7Geometry,
                 actuators: ActuatorParams, plant_options: PlantOptions,
                 sensors: ViveParams | None = None, seed: int = 0,
-                command_rate_hz: float = 250.0, sample_after_step: bool = True) -> Sp7Twin:
+                command_rate_hz: float = 250.0, sample_after_step: bool = True,
+                cueing=None, vehicle_motion=None) -> Sp7Twin:
     """The twin: with mca_params, fed `vehicle_motion` at the MCA rate; without, the
     controller twin fed `platform_target`, sampled by its IK at command_rate_hz [Hz].
     sample_after_step False: the plant's sampled output ports and every update at t = k h,
-    the equivalent, slower arrangement (module docstring: Timing)."""
+    the equivalent, slower arrangement (module docstring: Timing). cueing
+    (sp7_drake.mca.pipeline.Cueing): the MPC instead of the classical MCA (vehicle_motion:
+    the input samples, for mpc-preview)."""
     builder = DiagramBuilder()
     offset = 0.5 * plant_options.time_step_s if sample_after_step else 0.0
     if mca_params is not None:
         dt = 1.0 / mca_params.sample_rate_hz
         initial = np.array(neutral_pose(mca_params))
-        mca = builder.AddNamedSystem("mca", MakeClassicalMca(mca_params, offset))
+        mca = builder.AddNamedSystem("mca", make_cueing(mca_params, cueing, vehicle_motion,
+                                                        offset))
         builder.ExportInput(mca.GetInputPort("vehicle_motion"), "vehicle_motion")
         reference = mca.GetOutputPort("platform_reference")
         builder.ExportOutput(mca.GetOutputPort("tilt"), "tilt")

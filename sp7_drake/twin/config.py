@@ -12,6 +12,7 @@ from sp7_drake.motion.signal import MAX_DURATION_S, MAX_TAIL_S
 from sp7_drake.mca.params import ROTATION_AXES, TRANSLATION_AXES, ClassicalMcaParams
 from sp7_drake.mca.validate import check
 from sp7_drake.mechanism.plant import LOOP_MODELS, PlantOptions
+from sp7_drake.mpc.params import CUEING
 from sp7_drake.motion.readers import READERS
 from sp7_drake.motion.scenarios import list_scenarios
 
@@ -50,6 +51,8 @@ class FullPipelineConfig:
 
     pipeline: str = "full"
     source: SourceConfig = dataclasses.field(default_factory=SourceConfig)
+    cueing: str = "classical"     # classical | mpc | mpc-preview (sp7_drake.mpc)
+    mpc_params: str = ""          # the MPC's parameters (params/mpc.yaml) for mpc, mpc-preview
     mca_params: str = ""          # parameter files, relative to the YAML's folder;
     geometry: str = ""            # "" = the built-in defaults (those of params/*.yaml)
     actuators: str = ""
@@ -67,6 +70,10 @@ def problems_of(c: FullPipelineConfig) -> list[Problem]:
     problems = []
     if c.pipeline not in PIPELINES:
         problems.append(Problem("pipeline", f"must be one of {PIPELINES}"))
+    if c.cueing not in CUEING:
+        problems.append(Problem("cueing", f"must be one of {CUEING}, got {c.cueing!r}"))
+    if c.mpc_params and c.cueing == "classical":
+        problems.append(Problem("mpc_params", "needs cueing: mpc or mpc-preview"))
     if not 0.0 <= c.tracking_margin.position_mm <= 10.0:
         problems.append(Problem("tracking_margin.position_mm", "must lie in [0, 10] mm"))
     if not 0.0 <= c.tracking_margin.orientation_deg <= 1.0:

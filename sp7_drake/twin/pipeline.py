@@ -17,6 +17,7 @@ from sp7_drake.mechanism.geometry import Sp7Geometry
 from sp7_drake.mechanism.loading import load_geometry
 from sp7_drake.mechanism.plant import PlantOptions
 from sp7_drake.drives.params import ActuatorParams, load_actuator_params
+from sp7_drake.mpc.params import MpcParams, load_mpc_params
 from sp7_drake.vive.params import ViveParams, load_vive_params
 from sp7_drake.twin.config import FullPipelineConfig, commanded_params, load_pipeline
 
@@ -31,6 +32,19 @@ class PipelineParts:
     geometry: Sp7Geometry
     actuators: ActuatorParams
     sensors: ViveParams
+    mpc: MpcParams = dataclasses.field(default_factory=MpcParams)
+
+    def cueing(self, perception=None):
+        """The sp7_drake.mca.pipeline.Cueing of config.cueing (None: classical), predicting
+        with perception (default: the judge's built-in models)."""
+        if self.config.cueing == "classical":
+            return None
+        from sp7_drake.mca.pipeline import Cueing
+        from sp7_drake.perception.params import PerceptionParams
+
+        perception = perception or PerceptionParams()
+        return Cueing(self.config.cueing, self.mpc, perception,
+                      self.geometry.seat_height_m + perception.head.height_above_seat_m)
 
     @property
     def commanded_mca(self) -> ClassicalMcaParams:
@@ -61,7 +75,8 @@ def load_pipeline_parts(path: str | pathlib.Path | None = None) -> PipelineParts
         config, folder, _part(folder, config.mca_params, load_mca_params, ClassicalMcaParams),
         _part(folder, config.geometry if full else "", load_geometry, Sp7Geometry),
         _part(folder, config.actuators if full else "", load_actuator_params, ActuatorParams),
-        _part(folder, config.sensors if full else "", load_vive_params, ViveParams))
+        _part(folder, config.sensors if full else "", load_vive_params, ViveParams),
+        _part(folder, config.mpc_params, load_mpc_params, MpcParams))
 
 
 def checked_drive_demand(parts: PipelineParts):
@@ -87,9 +102,9 @@ def MakePipelineDiagram(parts: PipelineParts, vehicle_motion: np.ndarray,
     """The Diagram the description asks for, fed by vehicle_motion (K, 6) at the MCA rate:
     the MCA alone, or the whole twin (with Meshcat drawing if a meshcat is given)."""
     if parts.config.pipeline == "mca":
-        return MakeMcaPipeline(parts.mca, vehicle_motion).diagram
+        return MakeMcaPipeline(parts.mca, vehicle_motion, cueing=parts.cueing()).diagram
     from sp7_drake.twin.simulate import MakeTwinHarness
 
     return MakeTwinHarness(vehicle_motion, parts.commanded_mca, parts.geometry, parts.actuators,
                            parts.plant_options, 1.0 / parts.config.log_rate_hz, meshcat,
-                           parts.sensors, parts.config.seed).diagram
+                           parts.sensors, parts.config.seed, parts.cueing()).diagram

@@ -43,6 +43,7 @@ class TwinRun:
     simulated_s: float
     wall_time_s: float
     build_time_s: float
+    mpc: dict | None = None         # the MPC cueing's statistics (MpcStatistics.summary)
 
     @property
     def realtime_factor(self) -> float:
@@ -110,11 +111,12 @@ class TwinHarness:
 def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                     geometry: Sp7Geometry, actuators: ActuatorParams,
                     plant_options: PlantOptions, log_period_s: float, meshcat=None,
-                    sensors=None, seed: int = 0) -> TwinHarness:
+                    sensors=None, seed: int = 0, cueing=None) -> TwinHarness:
     """Source of vehicle_motion (K, 6) at the MCA rate -> the twin -> a logger of
     LOGGED_PORTS and the vehicle motion every log_period_s; with meshcat (the caller's), the
-    viewers."""
-    twin = MakeSp7Twin(mca_params, geometry, actuators, plant_options, sensors, seed)
+    viewers; cueing (sp7_drake.mca.pipeline.Cueing): the MPC instead of the classical MCA."""
+    twin = MakeSp7Twin(mca_params, geometry, actuators, plant_options, sensors, seed,
+                       cueing=cueing, vehicle_motion=vehicle_motion)
     builder = DiagramBuilder()
     source = builder.AddNamedSystem(
         "vehicle_motion", motion_source(vehicle_motion, 1.0 / mca_params.sample_rate_hz))
@@ -148,23 +150,32 @@ def _stops(duration: float, dt: float | None) -> np.ndarray:
     return np.append(np.arange(0.5 * dt, duration, dt), duration)
 
 
+def _mpc_summary(twin) -> dict | None:
+    from sp7_drake.mca.pipeline import mpc_of
+
+    if not twin.diagram.HasSubsystemNamed("mca"):
+        return None
+    controller = mpc_of(twin.diagram.GetSubsystemByName("mca"))
+    return None if controller is None else controller.statistics.summary()
+
+
 def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                   geometry: Sp7Geometry, actuators: ActuatorParams, plant_options: PlantOptions,
                   duration_s: float | None = None, log_rate_hz: float = 125.0,
                   meshcat=None, sensors=None, seed: int = 0,
                   progress: Callable[[float, float], None] | None = None,
                   realtime_rate: float = 0.0,
-                  on_sample: Callable | None = None) -> TwinRun:
+                  on_sample: Callable | None = None, cueing=None) -> TwinRun:
     """Simulate the twin on vehicle_motion (K, 6) at the MCA rate for duration_s (default:
     the whole input). progress(t, duration), if given, is called about once per simulated
     second. realtime_rate > 0 paces the simulation (1.0 = wall-clock time, for watching it
     live in Meshcat); 0 runs as fast as possible. on_sample(twin_diagram, root_context), if
     given, is called half an MCA sample before every MCA update (live tuning changes the MCA
-    there)."""
+    there); cueing: the MPC instead of the classical MCA (its statistics in TwinRun.mpc)."""
     start = time.perf_counter()
     log_period = 1.0 / log_rate_hz
     parts = MakeTwinHarness(vehicle_motion, mca_params, geometry, actuators, plant_options,
-                            log_period, meshcat, sensors, seed)
+                            log_period, meshcat, sensors, seed, cueing)
     context = parts.diagram.CreateDefaultContext()
     initial_state(parts.twin, actuators, context)
     simulator = Simulator(parts.diagram, context)
@@ -199,4 +210,5 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         tracker_pose=logs["tracker_pose"], tracker_tracking=logs["tracker_tracking"][:, 0],
         hmd_pose=logs["hmd_pose"], hmd_tracking=logs["hmd_tracking"][:, 0],
         view_error=logs["view_error"],
-        simulated_s=duration, wall_time_s=done - built, build_time_s=built - start)
+        simulated_s=duration, wall_time_s=done - built, build_time_s=built - start,
+        mpc=_mpc_summary(parts.twin))
