@@ -9,7 +9,7 @@ seconds (the scenarios replayed back to back) also samples both processes' resid
 every 10 s and accounts for every target.
 
     .venv/bin/python benchmarks/bench_live.py [--seconds 30] [--steps 0.001 0.002]
-    .venv/bin/python benchmarks/bench_live.py --soak 600 [--steps 0.002]
+    .venv/bin/python benchmarks/bench_live.py --soak 600 [--steps 0.002] [--cueing mpc]
     (--keep DIR keeps the outputs: events.csv logs each late period; --realtime runs
     serve-twin at SCHED_FIFO priority)
 
@@ -69,8 +69,9 @@ def _stream(seconds, fs):
     return motion, plugin_datagrams(motion, fs)
 
 
-def run_once(step, seconds, out, soak=False, realtime=False):
+def run_once(step, seconds, out, soak=False, realtime=False, cueing="classical"):
     parts = load_pipeline_parts()
+    parts = dataclasses.replace(parts, config=dataclasses.replace(parts.config, cueing=cueing))
     fs = parts.mca.sample_rate_hz
     motion, datagrams = _stream(seconds, fs)
     controller, listen, control = free_ports(3)
@@ -82,7 +83,7 @@ def run_once(step, seconds, out, soak=False, realtime=False):
         wait_for_controller(controller, timeout=300.0)
         cue = _sp7("cue", "--listen", f"{LOOPBACK}:{listen}", "--control",
                    f"{LOOPBACK}:{control}", "--controller", f"{LOOPBACK}:{controller}",
-                   "--rate", "60", "--out", out / "cue")
+                   "--rate", "60", "--cueing", cueing, "--out", out / "cue")
         wait_for_motion_data(control, timeout=300.0)
         stop = threading.Event()
 
@@ -126,7 +127,7 @@ def run_once(step, seconds, out, soak=False, realtime=False):
         plant = dataclasses.replace(parts.plant_options, time_step_s=step)
         offline = simulate_twin(ideal_mca_input(datagrams, fs_mca, 6.0), commanded,
                                 parts.geometry, parts.actuators, plant, log_rate_hz=125.0,
-                                sensors=parts.sensors)
+                                sensors=parts.sensors, cueing=parts.cueing())
         live = np.loadtxt(out / "server" / "platform.csv", delimiter=",", skiprows=1)
         since_first = live[:, 0] + server_summary["clock_origin_monotonic_s"] - sent[0]
         match = agreement(since_first, live[:, 1:], offline.t, offline.platform_pose, 2.0)
@@ -143,17 +144,20 @@ def main():
     parser.add_argument("--soak", type=float, metavar="S")
     parser.add_argument("--realtime", action="store_true",
                         help="serve-twin at real-time priority (needs root or CAP_SYS_NICE)")
+    parser.add_argument("--cueing", choices=("classical", "mpc"), default="classical",
+                        help="the cueing manager's cueing (sp7 cue --cueing)")
     parser.add_argument("--keep", type=pathlib.Path, metavar="DIR",
                         help="keep both programs' outputs in DIR/step_<ms>/{server,cue}")
     args = parser.parse_args()
     print(f"machine: {platform.node()}, {os.cpu_count()} cores; serve-twin "
-          f"{'at real-time priority' if args.realtime else 'at normal priority'}")
+          f"{'at real-time priority' if args.realtime else 'at normal priority'}; "
+          f"{args.cueing} cueing")
     for step in args.steps:
         with tempfile.TemporaryDirectory() as folder:
             out = pathlib.Path(folder) if args.keep is None else \
                 args.keep / f"step_{step * 1e3:g}"
             r = run_once(step, args.soak or args.seconds, out, soak=args.soak is not None,
-                         realtime=args.realtime)
+                         realtime=args.realtime, cueing=args.cueing)
         d = r["server"]
         print(f"step {r['step_ms']:.0f} ms: late steps {d['late_steps']} of {d['steps']} "
               f"({100 * d['late_share']:.3f} %, worst {d['worst_lateness_ms']:.1f} ms); cue "

@@ -299,3 +299,18 @@ def test_a_pipeline_with_an_unknown_cueing_is_refused_at_its_line(tmp_path):
     assert result.returncode == 2
     assert "twin.yaml:2" in result.stderr and "cueing" in result.stderr
     assert not out.exists()
+
+
+def test_the_live_cueing_steps_the_mpc_as_the_offline_run_does():
+    from sp7_drake.live.cue import LiveMca
+
+    motion = np.r_[REST_SPECIFIC_FORCE, 0, 0, 0] + np.repeat(
+        np.random.default_rng(9).normal(size=(8, 6)) * [3, 3, 1, .5, .5, .5], 25, axis=0)
+    cueing = Cueing("mpc", SHORT, PERCEPTION, HEAD)
+    offline = simulate_mca(MCA, motion, cueing=cueing)
+    live = LiveMca(MCA, cueing)
+    stepped = np.array([live.step(sample)[0] for sample in motion])
+    assert np.allclose(stepped, offline.platform_reference, atol=1e-12)
+    assert live.mpc.statistics.summary()["solves"] >= len(motion)
+    with pytest.raises(ValueError, match="offline only"):
+        LiveMca(MCA, Cueing("mpc-preview", SHORT, PERCEPTION, HEAD))

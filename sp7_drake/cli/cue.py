@@ -8,6 +8,8 @@ import pathlib
 import sys
 
 from sp7_drake.cli.errors import ArgumentError
+from sp7_drake.cli.mca import (add_cueing_options, add_perception_option, load_cueing,
+                               load_perception)
 from sp7_drake.cli.service import check_in_range, stop_on_signals
 
 _EPILOG = """\
@@ -35,7 +37,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "cue", help="run the MCA live: game plugin datagrams in, SP7 controller targets out",
         description="The cueing manager: receive the game plugin's vehicle motion, run the "
-                    "classical MCA live and stream its targets to an SP7 controller (the "
+                    "cueing (the classical MCA, or the MPC with --cueing mpc) live and stream its targets to an SP7 controller (the "
                     "real one or `sp7 serve-twin`).",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--params", type=pathlib.Path, metavar="FILE",
@@ -69,6 +71,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                         "default: connect and start on its own")
     p.add_argument("--duration", type=float, metavar="S",
                    help="stop after S seconds (default: until QUIT, Ctrl-C or SIGTERM)")
+    add_cueing_options(p)
+    add_perception_option(p)
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     p.add_argument("--force", action="store_true",
                    help="replace the contents of a non-empty --out that another command wrote")
@@ -104,15 +108,22 @@ def run(args) -> int:
             raise ParameterError(f"{args.params or 'the MCA parameters'} at --rate {args.rate}",
                                  problems)
     commanded = commanded_params(prescribed, parts.config.tracking_margin)
+    if args.cueing == "mpc-preview":
+        raise ArgumentError("--cueing mpc-preview needs the motion's future, which a live "
+                            "stream does not have: use mpc (or mpc-preview offline, with "
+                            "sp7 mca or sp7 simulate)")
+    cueing = load_cueing(args, load_perception(args), parts.geometry)
     options = CueOptions(listen=endpoints["listen"], control=endpoints["control"],
                          controller=endpoints["controller"], joint_targets=args.joint_targets,
                          grace_ticks=args.grace, input_timeout_s=args.input_timeout,
                          wait_for_control=args.wait_for_control, attitude=args.attitude,
                          plugin=args.plugin, duration_s=args.duration)
     with staged_output(args.out, "cue") as stage:
-        manager = CueManager(commanded, prescribed, options, stage, parts.geometry)
+        manager = CueManager(commanded, prescribed, options, stage, parts.geometry,
+                             cueing=cueing)
         print(f"cueing: plugin {args.listen}, control {args.control}, controller "
-              f"{args.controller}, MCA at {commanded.sample_rate_hz:g} Hz", file=sys.stderr,
+              f"{args.controller}, {args.cueing} cueing at {commanded.sample_rate_hz:g} Hz",
+              file=sys.stderr,
               flush=True)
         with stop_on_signals() as stop:
             summary = manager.run(stop)

@@ -43,7 +43,7 @@ from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameErro
                                      encode_frame, from_q16, to_q16)
 from sp7_drake.live.resampler import PluginResampler
 from sp7_drake.live.udp import bound_socket, drain, send
-from sp7_drake.mca.builder import MakeClassicalMca
+from sp7_drake.mca.pipeline import make_cueing, mpc_of
 from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, envelope_si, neutral_pose
 from sp7_drake.mca.summary import POSE_AXES
 from sp7_drake.mechanism.geometry import Sp7Geometry, leg_vectors
@@ -86,11 +86,15 @@ class CueOptions:
 
 
 class LiveMca:
-    """The MCA Diagram stepped one tick at a time with the sample it is given."""
+    """The MCA Diagram (classical, or the MPC of cueing: sp7_drake.mca.pipeline.Cueing)
+    stepped one tick at a time with the sample it is given."""
 
-    def __init__(self, params: ClassicalMcaParams):
+    def __init__(self, params: ClassicalMcaParams, cueing=None):
+        if cueing is not None and cueing.kind == "mpc-preview":
+            raise ValueError("mpc-preview needs the motion's future: it runs offline only")
         self.dt = 1.0 / params.sample_rate_hz
-        self.diagram = MakeClassicalMca(params)
+        self.diagram = make_cueing(params, cueing)
+        self.mpc = mpc_of(self.diagram)
         self.simulator = Simulator(self.diagram)
         self.context = self.simulator.get_mutable_context()
         self._input = self.diagram.GetInputPort("vehicle_motion")
@@ -112,10 +116,11 @@ class LiveMca:
 class CueManager:
     def __init__(self, params: ClassicalMcaParams, prescribed: ClassicalMcaParams,
                  options: CueOptions, out: pathlib.Path, geometry: Sp7Geometry | None = None,
-                 clock=time.monotonic):
+                 clock=time.monotonic, cueing=None):
         self.params, self.options, self.clock = params, options, clock
         self.dt = 1.0 / params.sample_rate_hz
-        self.mca = LiveMca(params)
+        self.mca = LiveMca(params, cueing)
+        self.cueing = "classical" if cueing is None else cueing.kind
         self.neutral = np.array(neutral_pose(params))
         lower, upper = box_bounds(params.workspace)
         speed, acceleration = envelope_si(params.envelope)
@@ -466,4 +471,6 @@ class CueManager:
                           for name, count in self.resampler.counts.items()},
             "sent_rows": self._sent.rows,
             "late_tick_share": self.counts["late_ticks"] / max(self.counts["ticks"], 1),
+            "cueing": self.cueing,
+            **({"mpc": self.mca.mpc.statistics.summary()} if self.mca.mpc is not None else {}),
         })
