@@ -1,6 +1,8 @@
 """The model-predictive cueing against the classical washout, judged: every built-in scenario
 and the lab's X-Plane recording through `sp7 mca`'s Diagram with --cueing classical, mpc and
-mpc-preview, each run judged by the cueing judge (sp7_drake.perception, Young & Oman).
+mpc-preview, and the classical set autotuned on these same motions (sp7 autotune's CMA-ES over
+the abstraction layer: the classical MCA at its best here), each run judged by the cueing judge
+(sp7_drake.perception, Young & Oman).
 
 Per input and channel the normalised perceived RMS error; over all inputs the mean of the
 specific-force errors (fx, fy), each rotational channel's mean, the overall score, the
@@ -37,10 +39,28 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from perceived_cueing import inputs  # noqa: E402
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-KINDS = ("classical", "mpc", "mpc-preview")
+KINDS = ("classical", "autotuned", "mpc", "mpc-preview")
 
 
-def judged_runs(quick: bool = False) -> list[dict]:
+def autotuned(motions: dict, perception: PerceptionParams, head: float, evaluations: int):
+    """The classical MCA autotuned (sp7_drake.tuning, CMA-ES over the abstraction layer) on
+    these very motions: the classical set at its best on them."""
+    from sp7_drake.tuning.autotune import autotune
+    from sp7_drake.tuning.evaluate import judged_motion
+    from sp7_drake.tuning.pool import SetJudge
+    from sp7_drake.tuning.space import search_space
+
+    fs = ClassicalMcaParams().sample_rate_hz
+    judged = [judged_motion(name, values, fs, perception) for name, values in motions.items()]
+    space = search_space("abstraction")
+    with SetJudge(judged, perception, head, workers=1) as judge:
+        result = autotune(judge, space, evaluations, seed=0)
+    print(f"autotuned classical: {evaluations} evaluations, perceived error "
+          f"{result.shipped.cost:.2f} % -> {result.best.cost:.2f} %")
+    return space.to_params(result.best.x)
+
+
+def judged_runs(quick: bool = False, evaluations: int = 200) -> list[dict]:
     """One row per (input, cueing): per channel nrmse, score, box use, tilt peaks, timing."""
     mca, perception = ClassicalMcaParams(), PerceptionParams()
     seat = Sp7Geometry().seat_height_m
@@ -51,11 +71,13 @@ def judged_runs(quick: bool = False) -> list[dict]:
     if quick:
         motions = {name: motions[name][:int(6 * mca.sample_rate_hz)]
                    for name in ("braking", "lane_change")}
+    tuned = autotuned(motions, perception, head, evaluations)
     rows = []
     for name, motion in motions.items():
         for kind in KINDS:
-            cueing = None if kind == "classical" else Cueing(kind, MpcParams(), perception, head)
-            run = simulate_mca(mca, motion, cueing=cueing)
+            cueing = None if kind in ("classical", "autotuned") else \
+                Cueing(kind, MpcParams(), perception, head)
+            run = simulate_mca(tuned if kind == "autotuned" else mca, motion, cueing=cueing)
             pose = run.platform_reference[:, 0:6]
             block = judge_cueing(perception, run.t, motion, pose, seat).block
             half = np.where(pose >= neutral, upper - neutral, neutral - lower)
@@ -96,12 +118,12 @@ def means(rows: list[dict]) -> dict:
 def figure(rows: list[dict]) -> plt.Figure:
     names = list(dict.fromkeys(r["input"] for r in rows))
     fig, axes = plt.subplots(2, 3, figsize=(15, 7), sharey=True)
-    width = 0.27
+    width = 0.2
     for ax, channel in zip(axes.flat, CHANNELS):
         for i, kind in enumerate(KINDS):
             values = [next(r[f"{channel}_nrmse"] for r in rows
                            if r["input"] == n and r["cueing"] == kind) for n in names]
-            ax.bar(np.arange(len(names)) + (i - 1) * width, values, width, label=kind)
+            ax.bar(np.arange(len(names)) + (i - 1.5) * width, values, width, label=kind)
         ax.set_title(f"{channel}: normalised perceived RMS error")
         ax.set_xticks(np.arange(len(names)))
         ax.set_xticklabels(names, rotation=40, ha="right", fontsize=8)
@@ -115,9 +137,11 @@ def main(argv=None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=pathlib.Path, default=REPO / "outputs" / "mpc_cueing")
     parser.add_argument("--quick", action="store_true",
-                        help="two scenarios, 6 s each (a smoke run)")
+                        help="two scenarios, 6 s each, 12 autotuning evaluations (a smoke run)")
+    parser.add_argument("--evaluations", type=int, default=200,
+                        help="autotuning evaluations of the classical set (default 200)")
     args = parser.parse_args(argv)
-    rows = judged_runs(args.quick)
+    rows = judged_runs(args.quick, 12 if args.quick else args.evaluations)
     args.out.mkdir(parents=True, exist_ok=True)
     columns = list(rows[0].keys() | set().union(*(r.keys() for r in rows)))
     order = ["input", "cueing", "score"] + [f"{c}_nrmse" for c in CHANNELS]

@@ -88,13 +88,13 @@ def main(argv=None) -> dict:
         state = controller.step(state, sample)
         problems.append(tuple(np.copy(v) for v in controller.last_problem))
     osqp_s, statuses = osqp_on(controller, problems)
-    daqp_s = np.asarray(controller.statistics.solve_s)
+    solve = controller.statistics.solve
     print(f"QP ({controller.hessian.shape[0]} variables, {len(controller._lower0)} rows) on "
-          f"{len(problems)} problems: DAQP median {1e3 * np.median(daqp_s):.3f} ms, p99 "
-          f"{1e3 * np.percentile(daqp_s, 99):.3f} ms; OSQP median {1e3 * np.median(osqp_s):.2f} "
+          f"{len(problems)} problems: DAQP median {1e3 * solve.percentile(50):.3f} ms, p99 "
+          f"{1e3 * solve.percentile(99):.3f} ms; OSQP median {1e3 * np.median(osqp_s):.2f} "
           f"ms, p99 {1e3 * np.percentile(osqp_s, 99):.2f} ms ({statuses}); OSQP / DAQP "
-          f"{np.median(osqp_s) / np.median(daqp_s):.0f}x")
-    figures["daqp_ms"] = 1e3 * float(np.median(daqp_s))
+          f"{np.median(osqp_s) / solve.percentile(50):.0f}x")
+    figures["daqp_ms"] = 1e3 * solve.percentile(50)
     figures["osqp_ms"] = 1e3 * float(np.median(osqp_s))
     return figures
 

@@ -50,7 +50,6 @@ def test_the_prediction_model_perceives_as_the_judge(model_name):
         x = np.zeros(len(model.states))
         perceived, force, rate = [], [], []
         for k in range(k_count):
-            before = x
             x, y = model.step(x, u[k])
             perceived.append(y)
             if "tilt" in model.states:
@@ -63,7 +62,6 @@ def test_the_prediction_model_perceives_as_the_judge(model_name):
                 force.append(u[k, 0])
             else:
                 rate.append(x[model.index("velocity")])
-            del before
         perceived = np.array(perceived)
         signals = [("otolith", force), ("canal", rate)]
         column = 0
@@ -314,3 +312,41 @@ def test_the_live_cueing_steps_the_mpc_as_the_offline_run_does():
     assert live.mpc.statistics.summary()["solves"] >= len(motion)
     with pytest.raises(ValueError, match="offline only"):
         LiveMca(MCA, Cueing("mpc-preview", SHORT, PERCEPTION, HEAD))
+
+
+def test_the_omct_of_the_mpc_is_its_describing_function_beside_the_classical(tmp_path):
+    from sp7_drake.perception.omct import TESTS, run_omct
+
+    tests = tuple(t for t in TESTS if t.name in ("yaw", "surge"))
+    cueing = Cueing("mpc", MpcParams(), PERCEPTION, HEAD)
+    rows = run_omct(MCA, HEAD, tests=tests, cueing=cueing, frequencies=(1.0, 3.98))
+    classical = run_omct(MCA, HEAD, tests=tests, frequencies=(1.0, 3.98))
+    assert len(rows) == 4
+    for mpc_row, classical_row in zip(rows, classical):
+        assert mpc_row["linear"] is None
+        assert mpc_row["predicted_gain"] == pytest.approx(classical_row["predicted_gain"])
+        assert 0.05 < mpc_row["gain"] < 2.0
+    yaw = next(r for r in rows if r["test"] == "yaw" and r["frequency_rad_s"] == 1.0)
+    classical_yaw = next(r for r in classical if r["test"] == "yaw" and r["frequency_rad_s"] == 1.0)
+    assert abs(yaw["gain"] - 1.0) < abs(classical_yaw["gain"] - 1.0)  # wz is cued better
+
+
+def test_the_solver_statistics_keep_constant_memory_and_percentiles_to_two_percent():
+    from sp7_drake.mpc.statistics import CountHistogram, DurationHistogram
+
+    rng = np.random.default_rng(1)
+    durations = rng.lognormal(mean=math.log(4e-4), sigma=0.6, size=50_000)
+    histogram = DurationHistogram()
+    size = histogram._counts.nbytes
+    for d in durations:
+        histogram.record(d)
+    assert histogram._counts.nbytes == size and histogram.count == durations.size
+    for q in (50, 90, 99):
+        assert histogram.percentile(q) == pytest.approx(np.percentile(durations, q), rel=0.02)
+    assert histogram.max == durations.max()
+    counts = CountHistogram()
+    values = rng.integers(0, 40, size=5000)
+    for v in values:
+        counts.record(v)
+    assert counts.median == np.median(values) and counts.max == values.max()
+    assert counts.mean == pytest.approx(values.mean())

@@ -8,7 +8,7 @@ import pathlib
 
 from sp7_drake.cli.errors import ArgumentError
 from sp7_drake.cli.kinematics import add_geometry_option, geometry_of
-from sp7_drake.cli.mca import add_force_option, check_output_folder
+from sp7_drake.cli.mca import add_cueing_options, add_force_option, check_output_folder
 
 
 def add_parser(subparsers) -> None:
@@ -32,8 +32,21 @@ def add_parser(subparsers) -> None:
                         "(default 0.01)")
     p.add_argument("--head", type=float, metavar="M", default=0.75,
                    help="the head above the seat [m] (default 0.75)")
+    add_cueing_options(p)
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
     add_force_option(p)
+
+
+def _cueing(args, geometry):
+    """The Cueing of --cueing with the head placed at --head above the seat."""
+    import dataclasses
+
+    from sp7_drake.cli.mca import load_cueing
+    from sp7_drake.perception.params import HeadPlacement, PerceptionParams
+
+    perception = dataclasses.replace(PerceptionParams(),
+                                     head=HeadPlacement(height_above_seat_m=args.head))
+    return load_cueing(args, perception, geometry)
 
 
 def run(args) -> int:
@@ -58,11 +71,17 @@ def run(args) -> int:
         raise ArgumentError(f"--head must lie in [0, 2] m, got {args.head}")
     params = load_mca_params(args.params) if args.params is not None else ClassicalMcaParams()
     geometry = geometry_of(args.geometry)
-    rows = run_omct(params, geometry.seat_height_m + args.head, amplitudes)
+    cueing = _cueing(args, geometry)
+    rows = run_omct(params, geometry.seat_height_m + args.head, amplitudes, cueing=cueing)
+    title = f"OMCT: {args.params or 'shipped MCA'}" + ("" if cueing is None else
+                                                        f", {args.cueing}")
     with staged_output(args.out, "omct") as stage:
-        points = write_omct_report(stage, rows, f"OMCT: {args.params or 'shipped MCA'}")
-    nonlinear = sum(not r["linear"] for r in rows)
-    print(f"OMCT: {len(rows)} points, {nonlinear} outside the linear prediction (1 %, 1 deg)")
+        points = write_omct_report(stage, rows, title)
+    if cueing is None:
+        nonlinear = sum(not r["linear"] for r in rows)
+        print(f"OMCT: {len(rows)} points, {nonlinear} outside the linear prediction (1 %, 1 deg)")
+    else:
+        print(f"OMCT of {args.cueing}: {len(rows)} points (describing function)")
     print("Sinacori at 1 rad/s: " + ", ".join(
         f"{p['channel']} {p['gain']:.2f} / {p['phase_distortion_deg']:.0f} deg" for p in points))
     print(f"wrote {args.out}/omct.csv, omct.png, sinacori.csv, sinacori.png")

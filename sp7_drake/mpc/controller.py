@@ -26,6 +26,7 @@ from scipy import signal
 from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, envelope_si, neutral_pose
 from sp7_drake.mpc.model import CHANNEL_INDEX, group_models, organ_prediction, predict
 from sp7_drake.mpc.params import MpcParams
+from sp7_drake.mpc.statistics import MpcStatistics
 from sp7_drake.mpc.qp import (AxisLimits, TiltLimits, group_qp, input_scales, row_scales,
                               stacked)
 from sp7_drake.perception.metrics import thresholds_si
@@ -49,36 +50,6 @@ class MpcLayout:
     vehicle_organs: slice
     plan: slice
     size: int
-
-
-@dataclasses.dataclass
-class MpcStatistics:
-    """Per sample: wall time of the whole step and of the QP solve alone [s], solver
-    iterations, status; counts."""
-
-    step_s: list = dataclasses.field(default_factory=list)
-    solve_s: list = dataclasses.field(default_factory=list)
-    iterations: list = dataclasses.field(default_factory=list)
-    fallbacks: int = 0
-    statuses: dict = dataclasses.field(default_factory=dict)
-    active_constraints: list = dataclasses.field(default_factory=list)
-
-    def summary(self) -> dict:
-        """The `mpc` block of summary.json."""
-        times = np.asarray(self.step_s) * 1e3
-        iters = np.asarray(self.iterations)
-        block = {"solves": int(times.size), "fallbacks": int(self.fallbacks),
-                 "statuses": dict(self.statuses)}
-        if times.size:
-            block["step_ms"] = {f"p{q}": float(np.percentile(times, q)) for q in (50, 90, 99)}
-            block["step_ms"]["max"] = float(times.max())
-            solves = np.asarray(self.solve_s) * 1e3
-            block["solve_ms"] = {f"p{q}": float(np.percentile(solves, q)) for q in (50, 99)}
-            block["iterations"] = {"median": float(np.median(iters)), "max": int(iters.max())}
-            block["active_constraints"] = {
-                "mean": float(np.mean(self.active_constraints)),
-                "max": int(np.max(self.active_constraints))}
-        return block
 
 
 class MpcController:
@@ -126,7 +97,7 @@ class MpcController:
         self._row_offsets = np.cumsum([0] + [len(g.lower) for g in parts])
         # OSQP converges in far fewer iterations on a well-scaled problem: every variable in
         # units of its acceleration limit, every constraint row in units of its bound.
-        self._scale = np.concatenate([input_scales(g, self.blocks) for g in parts])
+        self._scale = np.concatenate([input_scales(g) for g in parts])
         self._row_scale = np.concatenate([row_scales(g) for g in parts])
         p, a = stacked(parts, self._scale, self._row_scale)
         self._lower0 = np.concatenate([g.lower for g in parts]) / self._row_scale
@@ -253,11 +224,11 @@ class MpcController:
         self.solver.update(f=q, bupper=upper, blower=lower)
         solve_started = time.perf_counter()
         x, _, exitflag, info = self.solver.solve()
-        self.statistics.solve_s.append(time.perf_counter() - solve_started)
+        self.statistics.solve.record(time.perf_counter() - solve_started)
         plan = state[self.layout.plan].reshape(self.n_samples, -1)
         status = DAQP_EXIT.get(exitflag, f"exit {exitflag}")
         self.statistics.statuses[status] = self.statistics.statuses.get(status, 0) + 1
-        self.statistics.iterations.append(int(info["iterations"]))
+        self.statistics.iterations.record(int(info["iterations"]))
         if exitflag >= 1 and self.accept(x):
             solution = np.asarray(x) * self._scale
             columns = []
@@ -267,12 +238,13 @@ class MpcController:
                 columns.append(u_blocks[self._block_of])
             plan = np.hstack(columns)
             ax = self._a @ x
-            tol = 1e-6 + 1e-3 * np.maximum(np.abs(lower), np.abs(upper))
-            active = int(np.sum((ax <= lower + tol) | (ax >= upper - tol)))
-            self.statistics.active_constraints.append(active)
+            at_lower = (lower > -1e19) & (ax <= lower + 1e-6 + 1e-3 * np.abs(lower))
+            at_upper = (upper < 1e19) & (ax >= upper - 1e-6 - 1e-3 * np.abs(upper))
+            active = int(np.sum(at_lower | at_upper))
+            self.statistics.active_constraints.record(active)
         else:
             self.statistics.fallbacks += 1   # the stored plan already starts at this sample
-            self.statistics.active_constraints.append(0)
+            self.statistics.active_constraints.record(0)
         applied = plan[0].copy()
         start = 0
         for g, model in enumerate(self.models):
@@ -288,7 +260,7 @@ class MpcController:
         # the stored plan starts at the next sample: the applied row is dropped
         state[self.layout.plan] = np.vstack([plan[1:], np.zeros((1, plan.shape[1]))]).reshape(-1)
         self._advance_vehicle(state, departure)
-        self.statistics.step_s.append(time.perf_counter() - started)
+        self.statistics.step.record(time.perf_counter() - started)
         return state
 
     def accept(self, x) -> bool:

@@ -86,8 +86,7 @@ def _assemble(name, dt, platform_a, platform_b, force_x, force_u, rate_x, rate_u
     """Stack the platform's (A, B) with the organs' filters fed by the linear signals
     signal_k = S_x x_(k-1) + S_u u_k (one per organ, in channel order)."""
     n_p = platform_a.shape[0]
-    blocks = [organ for organ in organs]
-    n_o = [blk[0].shape[0] for blk in blocks]
+    n_o = [organ[0].shape[0] for organ in organs]
     n = n_p + sum(n_o)
     m = platform_b.shape[1]
     a = np.zeros((n, n))
@@ -98,7 +97,7 @@ def _assemble(name, dt, platform_a, platform_b, force_x, force_u, rate_x, rate_u
     signals = [(force_x, force_u), (rate_x, rate_u)][:len(organs)]
     start = n_p
     states = list(platform_states)
-    for j, ((oa, ob, oc, od), (sx, su)) in enumerate(zip(blocks, signals)):
+    for j, ((oa, ob, oc, od), (sx, su)) in enumerate(zip(organs, signals)):
         sl = slice(start, start + oa.shape[0])
         a[sl, sl] = oa
         a[sl, :n_p] += ob @ sx[None, :]
@@ -206,17 +205,14 @@ def predict(model: GroupModel, blocks) -> Prediction:
 
 
 def organ_prediction(params: PerceptionParams, organ: str, dt: float, n_samples: int):
-    """The vehicle's perceived signal over the horizon from an organ's filter state z (before
-    the current sample): y_j = free[j] @ z + sum_(i<=j) markov[j - i] f_i for inputs f_0..f_(N-1)
-    (sample 0 the current one). Returns (A, B, C, D, free (N, n), markov (N,))."""
+    """An organ's filter (A, B, C, D) and its free response over the horizon: the perceived
+    signal of sample j (0 = the present one) from the filter state z before it is
+    free[j] @ z plus the forced response to the inputs from the present one on (which the
+    judge's lfilter gives). Returns (A, B, C, D, free (N, n))."""
     a, b, c, d = organ_state_space(params, organ, dt)
     free = np.zeros((n_samples, a.shape[0]))
-    markov = np.zeros(n_samples)
     power = np.eye(a.shape[0])
-    markov[0] = d[0, 0]
     for j in range(n_samples):
         free[j] = (c @ power)[0]
-        if j > 0:
-            markov[j] = (c @ np.linalg.matrix_power(a, j - 1) @ b)[0, 0]
         power = a @ power
-    return a, b, c, d, free, markov
+    return a, b, c, d, free

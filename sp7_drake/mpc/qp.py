@@ -192,19 +192,15 @@ def group_qp(model: GroupModel, prediction: Prediction, blocks, axis: AxisLimits
                    np.array(upper), tuple(names))
 
 
-def input_scales(part: GroupQp, blocks) -> np.ndarray:
+def input_scales(part: GroupQp) -> np.ndarray:
     """(width,) each variable's unit: the bound of its own acceleration row."""
     width = part.p.shape[0]
     scale = np.ones(width)
     for row, low, high in zip(part.a_u, part.lower, part.upper):
         nonzero = np.flatnonzero(row)
-        if nonzero.size == 1 and part_row_is_input(row, nonzero) and high < INFINITY:
+        if nonzero.size == 1 and row[nonzero[0]] == 1.0 and high < INFINITY:
             scale[nonzero[0]] = max(abs(low), abs(high))
     return scale
-
-
-def part_row_is_input(row: np.ndarray, nonzero: np.ndarray) -> bool:
-    return bool(row[nonzero[0]] == 1.0)
 
 
 def row_scales(part: GroupQp) -> np.ndarray:

@@ -124,24 +124,36 @@ def amplitude_at(amplitudes: dict, kind: str, index: int) -> float:
 
 
 def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
-             amplitudes: dict | None = None, tests: tuple[OmctTest, ...] = TESTS) -> list[dict]:
+             amplitudes: dict | None = None, tests: tuple[OmctTest, ...] = TESTS,
+             cueing=None, frequencies: tuple[float, ...] = FREQUENCIES_RAD_S) -> list[dict]:
     """Every test at every frequency through the MCA (the batch path, which equals the
     Diagram; the twelve frequencies of a test run as twelve instances at once), with the
     linear prediction beside each point: rows {test, input, output, frequency_rad_s,
-    amplitude, gain, phase_deg, predicted_gain, predicted_phase_deg, linear}."""
+    amplitude, gain, phase_deg, predicted_gain, predicted_phase_deg, linear}.
+
+    cueing (sp7_drake.mca.pipeline.Cueing): the MPC's describing function instead, each
+    point one run of its Diagram; the predicted columns are then the classical MCA's linear
+    prediction (for comparison) and linear is None."""
     amplitudes = amplitudes or DEFAULT_AMPLITUDES
     fs = params.sample_rate_hz
     rows = []
     for test in tests:
         runs = [test_motion(test, w, amplitude_at(amplitudes, test.input_kind, i), fs)
-                for i, w in enumerate(FREQUENCIES_RAD_S)]
-        longest = max(len(m) for m, _ in runs)
-        motion = np.stack([np.vstack([m, np.tile(m[-1], (longest - len(m), 1))])
-                           for m, _ in runs])
-        references = run_batch(params, motion).platform_reference
-        for i, (w, (m, start)) in enumerate(zip(FREQUENCIES_RAD_S, runs)):
+                for i, w in zip(_indices(frequencies), frequencies)]
+        if cueing is None:
+            longest = max(len(m) for m, _ in runs)
+            motion = np.stack([np.vstack([m, np.tile(m[-1], (longest - len(m), 1))])
+                               for m, _ in runs])
+            references = run_batch(params, motion).platform_reference
+        else:
+            from sp7_drake.mca.simulate import simulate_mca
+
+            references = [simulate_mca(params, m, cueing=cueing).platform_reference
+                          for m, _ in runs]
+        for i, w, (m, start), reference in zip(_indices(frequencies), frequencies, runs,
+                                                references):
             amplitude = amplitude_at(amplitudes, test.input_kind, i)
-            out = measured_output(test, references[i, :len(m)], fs, head_above_platform_m)
+            out = measured_output(test, reference[:len(m)], fs, head_above_platform_m)
             response = fundamental(out, w, fs, start) / complex(0.0, -amplitude)
             predicted = predicted_response(params, test, w, head_above_platform_m)
             phase = float(np.degrees(np.angle(response)))
@@ -153,9 +165,15 @@ def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
                 "frequency_rad_s": w, "amplitude": amplitude, "gain": abs(response),
                 "phase_deg": phase, "predicted_gain": abs(predicted),
                 "predicted_phase_deg": predicted_phase,
-                "linear": bool(abs(abs(response) / abs(predicted) - 1.0) <= LINEAR_GAIN_TOLERANCE
-                               and phase_gap <= LINEAR_PHASE_TOLERANCE_DEG)})
+                "linear": None if cueing is not None else bool(
+                    abs(abs(response) / abs(predicted) - 1.0) <= LINEAR_GAIN_TOLERANCE
+                    and phase_gap <= LINEAR_PHASE_TOLERANCE_DEG)})
     return rows
+
+
+def _indices(frequencies) -> list[int]:
+    """Each frequency's index in FREQUENCIES_RAD_S (amplitude tables are per index)."""
+    return [int(np.argmin(np.abs(np.array(FREQUENCIES_RAD_S) - w))) for w in frequencies]
 
 
 def _signal_name(kind: str, axis: int) -> str:

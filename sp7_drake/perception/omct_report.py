@@ -55,11 +55,14 @@ def omct_figure(rows: list[dict], title: str) -> plt.Figure:
         w = np.array([r["frequency_rad_s"] for r in rr])
         gain = np.array([r["gain"] for r in rr])
         phase = np.array([r["phase_deg"] for r in rr])
-        linear = np.array([r["linear"] for r in rr])
+        mpc = any(r["linear"] is None for r in rr)
+        linear = np.array([r["linear"] is not False for r in rr])
         top, bottom = axes[0, col], axes[1, col]
-        top.loglog(w, [r["predicted_gain"] for r in rr], color="0.6", lw=1.0, label="linear prediction")
+        top.loglog(w, [r["predicted_gain"] for r in rr], color="0.6", lw=1.0,
+                   label="classical MCA (linear prediction)" if mpc else "linear prediction")
         bottom.semilogx(w, [r["predicted_phase_deg"] for r in rr], color="0.6", lw=1.0)
-        top.loglog(w, gain, "o-", color="tab:blue", ms=3, lw=1.0, label="measured (MCA)")
+        top.loglog(w, gain, "o-", color="tab:blue", ms=3, lw=1.0,
+                   label="measured (MPC)" if mpc else "measured (MCA)")
         bottom.semilogx(w, phase, "o-", color="tab:blue", ms=3, lw=1.0)
         if np.any(~linear):
             top.loglog(w[~linear], gain[~linear], "x", color="tab:red", ms=7, label="nonlinear")
@@ -79,8 +82,16 @@ def omct_figure(rows: list[dict], title: str) -> plt.Figure:
     return fig
 
 
-def sinacori_figure(points: list[dict], title: str) -> plt.Figure:
+def sinacori_figure(points: list[dict], title: str, compare: bool = False) -> plt.Figure:
+    """Sinacori's plane; compare: the predicted columns (the classical MCA's) beside."""
     fig, ax = plt.subplots(figsize=(7, 5))
+    if compare:
+        ax.plot([p["predicted_gain"] for p in points],
+                [abs(p["predicted_phase_distortion_deg"]) for p in points], "s", ms=7,
+                mfc="none", color="0.5", label="classical MCA")
+        for p in points:
+            ax.annotate(p["channel"], (p["predicted_gain"], abs(p["predicted_phase_distortion_deg"])),
+                        textcoords="offset points", xytext=(5, -10), fontsize=8, color="0.5")
     ax.axvspan(0.0, LOW_FIDELITY_GAIN, color="tab:red", alpha=0.12,
                label=f"gain < {LOW_FIDELITY_GAIN}: low fidelity (Schroeder 1999)")
     ax.axhline(PHASE_GUIDANCE_DEG, color="tab:orange", ls="--", lw=1.0,
@@ -106,12 +117,14 @@ def sinacori_figure(points: list[dict], title: str) -> plt.Figure:
 
 
 def write_omct_report(folder: pathlib.Path, rows: list[dict], title: str) -> list[dict]:
-    """Write the four files into folder; return the Sinacori points."""
+    """Write the four files into folder; return the Sinacori points (an MPC's rows carry the
+    classical MCA's prediction, drawn beside it)."""
     _write_rows(folder / "omct.csv", OMCT_COLUMNS, rows)
     points = sinacori_points(rows)
     _write_rows(folder / "sinacori.csv", SINACORI_COLUMNS, points)
+    compare = any(r["linear"] is None for r in rows)
     for name, fig in (("omct.png", omct_figure(rows, title)),
-                      ("sinacori.png", sinacori_figure(points, title))):
+                      ("sinacori.png", sinacori_figure(points, title, compare))):
         fig.savefig(folder / name, dpi=110)
         plt.close(fig)
     return points
