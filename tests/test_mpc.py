@@ -350,3 +350,13 @@ def test_the_solver_statistics_keep_constant_memory_and_percentiles_to_two_perce
         counts.record(v)
     assert counts.median == np.median(values) and counts.max == values.max()
     assert counts.mean == pytest.approx(values.mean())
+
+
+@settings(max_examples=examples(3), deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), family=st.sampled_from(["steps", "chatter", "square_tilt"]))
+def test_hostile_motions_leave_the_reference_in_the_box_and_the_tilt_below_threshold(seed, family):
+    from sp7_drake.motion.stress import random_stress_motion
+
+    motion = random_stress_motion(np.random.default_rng(seed), family, 4.0, MCA.sample_rate_hz)
+    run = simulate_mca(MCA, motion, cueing=Cueing("mpc", SHORT, PERCEPTION, HEAD))
+    _safe(run)
