@@ -39,6 +39,18 @@ washout:     # pull toward neutral (each term normalised by its limit)
   terminal: 10.0      # the state weights again at the horizon's end, x this: a cost-to-go that
                       # makes a 2 s horizon wash out (yaw back from 57 deg to 7 deg in 30 s)
 
+# Per input axis, factors on the washout and effort weights above (1 = as they are): what the
+# tuning abstraction layer's truthfulness and smoothness move for the MPC (sp7_drake/mpc/tuning.py;
+# `sp7 tune --cueing mpc`, `sp7 autotune --cueing mpc`). washout: the axis's washout terms
+# (surge and sway: also the tilt that sustains their force); effort: its input effort.
+axes:
+  surge: {washout: 1.0, effort: 1.0}
+  sway:  {washout: 1.0, effort: 1.0}
+  heave: {washout: 1.0, effort: 1.0}
+  roll:  {washout: 1.0, effort: 1.0}
+  pitch: {washout: 1.0, effort: 1.0}
+  yaw:   {washout: 1.0, effort: 1.0}
+
 # The vehicle's motion over the horizon when its future is unknown: "decay" (from its present
 # value toward rest with decay_time_s) measured better than "hold" (held): the same
 # specific-force error (31 % vs 32 % below classical) with the rotational channels better

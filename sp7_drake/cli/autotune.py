@@ -1,8 +1,10 @@
-"""`sp7 autotune`: tune the MCA against the cueing judge on motions, report on others."""
+"""`sp7 autotune`: tune the cueing (classical MCA or MPC) against the cueing judge on motions,
+report on others."""
 
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import pathlib
 import sys
@@ -19,21 +21,29 @@ The cost is the cueing judge's perceived error [%] (100 - overall score, without
 shipped set. Held-out motions (--holdout; default: the built-in scenarios not tuned on) are
 judged with the shipped and the tuned set.
 
-writes into --out: best_abstract.yaml, best_params.yaml (for `sp7 mca --params`),
-history.csv (every evaluation: cost, figures, the point), convergence.png, holdout.png,
-report.json. Ctrl-C stops the search and writes the best so far (exit 130).
+--cueing mpc (or mpc-preview) tunes the model-predictive cueing instead: the same 18 values
+mapped onto its weights (sp7_drake/mpc/tuning.py), from the set of --mpc-params (default
+params/mpc.yaml's); every candidate runs the MPC's Diagram, about 20x real time per core, so
+a budget of 40 on the short scenarios takes minutes.
 
-example: sp7 autotune --scenario braking --scenario lane_change --budget 200 --out tuned
+writes into --out: best_abstract.yaml, best_params.yaml (for `sp7 mca --params`; with
+--cueing mpc: best_mpc.yaml, for --mpc-params), history.csv (every evaluation: cost, figures,
+the point), convergence.png, holdout.png, report.json. Ctrl-C stops the search and writes
+the best so far (exit 130).
+
+examples:
+  sp7 autotune --scenario braking --scenario lane_change --budget 200 --out tuned
+  sp7 autotune --cueing mpc --scenario braking --scenario lane_change --budget 40 --out tuned_mpc
 """
 
 
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
-        "autotune", help="tune the MCA automatically against the cueing judge (CMA-ES)",
+        "autotune", help="tune the cueing automatically against the cueing judge (CMA-ES)",
         description="Minimise the perceived error of the cueing (vestibular models, "
                     "sp7_drake.perception) over a set of motions with CMA-ES, in the "
-                    "abstraction layer's 18 values or its 38 levers, every candidate inside "
-                    "the workspace and the tilt limits.",
+                    "abstraction layer's 18 values or (classical MCA) its 38 levers, every "
+                    "candidate inside the workspace and the tilt limits.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("inputs", nargs="*", type=pathlib.Path, metavar="INPUT",
                    help="motion files to tune on")
@@ -50,7 +60,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="W",
                    help="processes judging candidates (default: all cores)")
-    from sp7_drake.cli.mca import add_force_option, add_perception_option
+    from sp7_drake.cli.mca import add_cueing_options, add_force_option, add_perception_option
+    add_cueing_options(p)
     add_perception_option(p)
     add_motion_options(p)
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
@@ -72,6 +83,9 @@ def _check_arguments(args) -> None:
         raise ArgumentError(f"--seed must lie in [0, 2^63), got {args.seed}")
     if not 1 <= args.workers <= 64:
         raise ArgumentError(f"--workers must lie in [1, 64], got {args.workers}")
+    if args.cueing != "classical" and args.space == "full":
+        raise ArgumentError("--space full is the classical MCA's 38 levers; the MPC's space is "
+                            "the 18 values (each moves one weight): leave --space out")
 
 
 def judged_motions(args, names_or_paths, fs, perception):
@@ -97,7 +111,7 @@ def judged_motions(args, names_or_paths, fs, perception):
 
 
 def run(args) -> int:
-    from sp7_drake.cli.mca import check_output_folder, load_perception
+    from sp7_drake.cli.mca import check_output_folder, load_cueing, load_perception
     from sp7_drake.cli.simulate import progress_bar
     from sp7_drake.mca.params import ClassicalMcaParams
     from sp7_drake.mechanism.geometry import Sp7Geometry
@@ -106,11 +120,14 @@ def run(args) -> int:
     from sp7_drake.tuning.autotune import autotune
     from sp7_drake.tuning.autotune_report import comparison, write_autotune_report
     from sp7_drake.tuning.pool import SetJudge
+    from sp7_drake.mpc.tuning import MpcSearchSpace
+    from sp7_drake.tuning.evaluate import evaluate, evaluate_mpc
     from sp7_drake.tuning.space import search_space
 
     _check_arguments(args)
     check_output_folder(args.out, "autotune", args.force)
     perception = load_perception(args)
+    cueing = load_cueing(args, perception)
     fs = ClassicalMcaParams().sample_rate_hz
     tuning = judged_motions(args, [*args.scenario, *args.inputs], fs, perception)
     holdout_names = args.holdout or [i.name for i in list_scenarios()
@@ -119,26 +136,30 @@ def run(args) -> int:
         raise ArgumentError("no motion left to judge the result on: give --holdout NAME|FILE")
     holdout = judged_motions(args, holdout_names, fs, perception)
     head_m = Sp7Geometry().seat_height_m + perception.head.height_above_seat_m
-    space = search_space(args.space)
+    if cueing is None:
+        space, evaluator = search_space(args.space), evaluate
+    else:
+        space = MpcSearchSpace(base=cueing.mpc)
+        evaluator = functools.partial(evaluate_mpc, kind=cueing.kind)
     bar = progress_bar(sys.stderr)
 
     def progress(done, budget, best):
         if bar is not None:
             bar(done, budget)
 
-    with SetJudge(tuning, perception, head_m, args.workers) as judge:
+    with SetJudge(tuning, perception, head_m, args.workers, evaluator) as judge:
         result = autotune(judge, space, args.budget, args.seed, args.population, progress)
     if bar is not None and result.interrupted:
         sys.stderr.write("\n")
     best_params = space.to_params(result.best.x)
     shipped, tuned = [], []
     for motion in holdout:  # one at a time: the figures per held-out motion
-        a, b = SetJudge([motion], perception, head_m)([space.to_params(space.centre),
-                                                       best_params])
+        a, b = SetJudge([motion], perception, head_m, evaluator=evaluator)(
+            [space.to_params(space.centre), best_params])
         shipped.append(a)
         tuned.append(b)
     held = comparison([m.name for m in holdout], shipped, tuned)
-    settings = {"space": space.name, "budget": args.budget, "seed": args.seed,
+    settings = {"cueing": args.cueing, "space": space.name, "budget": args.budget, "seed": args.seed,
                 "population": args.population, "perception_model": perception.model,
                 "tuning_motions": [m.name for m in tuning],
                 "holdout_motions": [m.name for m in holdout]}
@@ -153,6 +174,6 @@ def run(args) -> int:
     gain = held["improvement_percent"]
     print(f"held out ({', '.join(m.name for m in holdout)}): {mean['shipped']:.2f} % -> "
           f"{mean['tuned']:.2f} % ({abs(gain):.1f} % {'less' if gain >= 0 else 'more'})")
-    print(f"wrote {args.out}/best_abstract.yaml, best_params.yaml, history.csv, "
+    print(f"wrote {args.out}/best_abstract.yaml, {space.params_file}, history.csv, "
           "convergence.png, holdout.png, report.json")
     return EXIT_INTERRUPTED if result.interrupted else 0

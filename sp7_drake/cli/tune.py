@@ -13,6 +13,7 @@ examples:
   sp7 tune params/abstraction.yaml --out my_mca.yaml      values -> MCA parameters
   sp7 tune --preset car --responsiveness 70 --out car.yaml
   sp7 tune --from my_mca.yaml                             parameters -> nearest values
+  sp7 tune params/abstraction.yaml --cueing mpc --out my_mpc.yaml   values -> MPC weights
   sp7 mca --scenario braking --params my_mca.yaml --out run
 
 The two sliders act on the values as the SP7 lab's tuning GUI did on its min/max sets:
@@ -42,9 +43,13 @@ def add_parser(subparsers) -> None:
                    help="0-100, the lab's responsiveness slider (default 50: as given)")
     p.add_argument("--smoothness", type=float, default=50.0, metavar="S",
                    help="0-100, the lab's smoothness slider (default 50: as given)")
+    p.add_argument("--cueing", choices=("classical", "mpc"), default="classical",
+                   help="whose parameters the values stand for: the classical MCA's "
+                        "(default) or the model-predictive cueing's weights "
+                        "(sp7_drake/mpc/tuning.py; a file for --mpc-params)")
     p.add_argument("--base", type=pathlib.Path, metavar="PARAMS.yaml",
-                   help="MCA parameters for the fields the layer does not move (default: "
-                        "the shipped ones)")
+                   help="parameters for the fields the layer does not move, the MCA's or "
+                        "with --cueing mpc the MPC's (default: the shipped ones)")
     p.add_argument("--out", type=pathlib.Path, metavar="FILE",
                    help="the MCA parameter file to write (with --from: the values' YAML)")
 
@@ -61,15 +66,25 @@ def run(args) -> int:
     if args.out is not None:
         check_file_destination(args.out, "--out")
     if args.from_params is not None:
+        if args.cueing != "classical":
+            raise ArgumentError("--from reads classical MCA parameters; with --cueing mpc give "
+                                "the values (ABSTRACT.yaml or --preset)")
         return _show_nearest(args)
     if args.out is None:
-        raise ArgumentError("--out FILE is needed: where to write the MCA parameters")
+        raise ArgumentError("--out FILE is needed: where to write the parameters")
     abstraction, origin = _abstraction_of(args)
-    params = _params_of(abstraction, args.base)
-    text = params_yaml(params, abstraction, origin)
+    if args.cueing == "mpc":
+        from sp7_drake.mpc.params import load_mpc_params
+        from sp7_drake.mpc.tuning import abstraction_to_mpc, mpc_params_yaml
+
+        base = load_mpc_params(args.base) if args.base is not None else None
+        text = mpc_params_yaml(abstraction_to_mpc(abstraction, base), abstraction, origin)
+    else:
+        text = params_yaml(_params_of(abstraction, args.base), abstraction, origin)
     with staged_file(args.out) as stage:
         stage.write_text(text)
-    print(f"wrote {args.out}: MCA parameters of {origin}")
+    print(f"wrote {args.out}: {'MPC' if args.cueing == 'mpc' else 'MCA'} parameters of "
+          f"{origin}")
     return 0
 
 

@@ -27,8 +27,8 @@ from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, envelope_si, ne
 from sp7_drake.mpc.model import CHANNEL_INDEX, group_models, organ_prediction, predict
 from sp7_drake.mpc.params import MpcParams
 from sp7_drake.mpc.statistics import MpcStatistics
-from sp7_drake.mpc.qp import (AxisLimits, TiltLimits, group_qp, input_scales, row_scales,
-                              stacked)
+from sp7_drake.mpc.qp import (AxisLimits, GroupFactors, TiltLimits, group_qp, input_scales,
+                              row_scales, stacked)
 from sp7_drake.perception.metrics import thresholds_si
 from sp7_drake.perception.models import canal, discrete, otolith
 from sp7_drake.perception.params import PerceptionParams
@@ -40,6 +40,16 @@ DAQP_EXIT = {1: "solved", 2: "solved (soft constraints)", -1: "infeasible",
 EQUALITY = 5
 """DAQP's sense of an equality row (active and immutable)."""
 ORGANS = ("otolith",) * 3 + ("canal",) * 3
+
+
+def group_factors(mpc: MpcParams, model) -> GroupFactors:
+    """The per-axis factors (mpc.axes) of a group's axes."""
+    main = model.translation_axis if model.translation_axis is not None else model.rotation_axis
+    axis = mpc.axes.of(main)
+    if model.translation_axis is None or model.rotation_axis is None:
+        return GroupFactors(axis.washout, axis.effort)
+    rotation = mpc.axes.of(model.rotation_axis)
+    return GroupFactors(axis.washout, axis.effort, rotation.washout, rotation.effort)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,7 +100,8 @@ class MpcController:
                 limits = (axis(model.translation_axis if model.translation_axis is not None
                                else model.rotation_axis), None, None)
             parts.append(group_qp(model, prediction, self.blocks, *limits, mpc.perceived,
-                                  mpc.washout, thresholds, mpc.solver.constraint_margin))
+                                  mpc.washout, thresholds, mpc.solver.constraint_margin,
+                                  group_factors(mpc, model)))
         self.parts = parts
         self._widths = [g.p.shape[0] for g in parts]
         self._offsets = np.cumsum([0] + self._widths)

@@ -48,6 +48,39 @@ class WashoutWeights:
 
 
 @dataclasses.dataclass
+class AxisFactors:
+    """One input axis's factors on the terms of its pose axes (1 = the weights above):
+    washout scales its washout weights (translation: position, velocity and, for surge and
+    sway, the tilt that sustains their specific force; roll and pitch: the onset rotation;
+    yaw: the seat's yaw), effort its input-effort weights (surge and sway: the translation's
+    and the tilt's accelerations). The tuning abstraction layer moves these
+    (sp7_drake.mpc.tuning)."""
+
+    washout: float = 1.0
+    effort: float = 1.0
+
+
+@dataclasses.dataclass
+class AxisWeights:
+    """AxisFactors per input axis of the MCA."""
+
+    surge: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+    sway: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+    heave: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+    roll: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+    pitch: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+    yaw: AxisFactors = dataclasses.field(default_factory=AxisFactors)
+
+    def of(self, pose_axis: int) -> AxisFactors:
+        """The factors of pose axis pose_axis (0..5: x, y, z, roll, pitch, yaw)."""
+        return getattr(self, AXIS_NAMES[pose_axis])
+
+
+AXIS_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+"""The input axes, in the order of the pose axes they move (x, y, z, roll, pitch, yaw)."""
+
+
+@dataclasses.dataclass
 class SolverSettings:
     """DAQP on one persistent workspace: at most max_iterations active-set iterations and
     time_limit_s [s] per sample (beyond either, the previous plan is used);
@@ -77,6 +110,7 @@ class MpcParams:
                                  16, 16, 16, 16, 32, 32, 32, 32, 64, 64, 64, 64, 128, 128])
     perceived: PerceivedWeights = dataclasses.field(default_factory=PerceivedWeights)
     washout: WashoutWeights = dataclasses.field(default_factory=WashoutWeights)
+    axes: AxisWeights = dataclasses.field(default_factory=AxisWeights)
     prediction: str = "decay"
     decay_time_s: float = 1.0
     solver: SolverSettings = dataclasses.field(default_factory=SolverSettings)
@@ -113,6 +147,12 @@ def problems_of(p: MpcParams) -> list:
         non_negative(f"perceived.{name}", getattr(p.perceived, name))
     for field in dataclasses.fields(WashoutWeights):
         non_negative(f"washout.{field.name}", getattr(p.washout, field.name))
+    for name in AXIS_NAMES:
+        factors = getattr(p.axes, name)
+        non_negative(f"axes.{name}.washout", factors.washout)
+        if not (is_finite_number(factors.effort) and factors.effort > 0.0):
+            problems.append(Problem(f"axes.{name}.effort", "must be a finite number > 0 (it "
+                                    f"keeps the QP strictly convex), got {factors.effort!r}"))
     if is_finite_number(p.washout.acceleration) and p.washout.acceleration <= 0.0:
         problems.append(Problem("washout.acceleration", "must be > 0 (it keeps the QP strictly "
                                 "convex)"))

@@ -71,17 +71,33 @@ def _selector(model: GroupModel, *names: str) -> np.ndarray:
     return e
 
 
+@dataclasses.dataclass(frozen=True)
+class GroupFactors:
+    """The AxisFactors (mpc.params) of a group's axes: its main axis (the translation of a
+    tilting group, else its one axis) and a tilting group's rotation; 1.0 leaves the
+    weights as they are."""
+
+    washout: float = 1.0
+    effort: float = 1.0
+    rotation_washout: float = 1.0
+    rotation_effort: float = 1.0
+
+
 def state_weights(model: GroupModel, axis: AxisLimits, rotation: AxisLimits | None,
-                  tilt: TiltLimits | None, washout) -> np.ndarray:
+                  tilt: TiltLimits | None, washout,
+                  factors: GroupFactors = GroupFactors()) -> np.ndarray:
     """Diagonal washout weight of every state (normalised by its limit)."""
     q = np.zeros(len(model.states))
     position = washout.yaw if model.name == "yaw" else washout.position
-    q[model.index("position")] = position / axis.half_range ** 2
-    q[model.index("velocity")] = washout.velocity / axis.speed ** 2
+    q[model.index("position")] = factors.washout * position / axis.half_range ** 2
+    q[model.index("velocity")] = factors.washout * washout.velocity / axis.speed ** 2
     if tilt is not None:
-        q[model.index("tilt")] = washout.tilt / tilt.budget ** 2
-        q[model.index("onset")] = washout.onset / rotation.half_range ** 2
-        q[model.index("onset_rate")] = washout.velocity / rotation.speed ** 2
+        # the tilt sustains the translation's specific force: it washes out with it
+        q[model.index("tilt")] = factors.washout * washout.tilt / tilt.budget ** 2
+        q[model.index("onset")] = (factors.rotation_washout * washout.onset
+                                   / rotation.half_range ** 2)
+        q[model.index("onset_rate")] = (factors.rotation_washout * washout.velocity
+                                        / rotation.speed ** 2)
     return q
 
 
@@ -94,7 +110,8 @@ INFINITY = 1e20
 
 def group_qp(model: GroupModel, prediction: Prediction, blocks, axis: AxisLimits,
              rotation: AxisLimits | None, tilt: TiltLimits | None, perceived_weights,
-             washout, thresholds: np.ndarray, margin: float) -> GroupQp:
+             washout, thresholds: np.ndarray, margin: float,
+             factors: GroupFactors = GroupFactors()) -> GroupQp:
     """The group's cost and constraint rows (thresholds (6): the judge's, SI). axis: the
     translation (tilting groups) or the single axis; rotation and tilt: a tilting group's
     rotation axis and its tilt part. The variables are the block inputs (block-major) and
@@ -107,7 +124,7 @@ def group_qp(model: GroupModel, prediction: Prediction, blocks, axis: AxisLimits
     slack = inputs
     w_y = np.array([getattr(perceived_weights, c) / thresholds[CHANNEL_INDEX[c]] ** 2
                     for c in model.channels]) / n_samples
-    weights = state_weights(model, axis, rotation, tilt, washout)
+    weights = state_weights(model, axis, rotation, tilt, washout, factors)
     # per sample: the mean over the horizon, plus at its end a terminal cost standing for
     # what lies beyond it (without it a short horizon sees too little gain in washing out)
     w_x = np.tile(weights / n_samples, (n_samples, 1))
@@ -118,10 +135,10 @@ def group_qp(model: GroupModel, prediction: Prediction, blocks, axis: AxisLimits
     p = np.einsum("kci,c,kcj->ij", gy, w_y, gy) + np.einsum("ksi,ks,ksj->ij", gx, w_x, gx)
     q_x = np.einsum("kci,c,kcj->ij", gy, w_y, py) + np.einsum("ksi,ks,ksj->ij", gx, w_x, px)
     q_r = -np.einsum("kci,c->ikc", gy, w_y).reshape(width, -1)
-    effort = np.full(m, washout.acceleration / axis.acceleration ** 2)
+    effort = np.full(m, factors.effort * washout.acceleration / axis.acceleration ** 2)
     if tilt is not None:
-        effort[1] = washout.acceleration / tilt.acceleration ** 2
-        effort[2] = washout.acceleration / rotation.acceleration ** 2
+        effort[1] = factors.effort * washout.acceleration / tilt.acceleration ** 2
+        effort[2] = factors.rotation_effort * washout.acceleration / rotation.acceleration ** 2
     diagonal = np.r_[np.tile(effort, len(lengths)) * np.repeat(lengths, m) / n_samples,
                      SLACK_QUADRATIC]
     p = p + np.diag(diagonal)

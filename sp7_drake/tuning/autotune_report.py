@@ -1,4 +1,5 @@
-"""The files of `sp7 autotune`: best_abstract.yaml, best_params.yaml, history.csv,
+"""The files of `sp7 autotune`: best_abstract.yaml, best_params.yaml (the MPC: best_mpc.yaml),
+history.csv,
 convergence.png, holdout.png and report.json (the tuned set against the shipped one on motions
 not used for tuning)."""
 
@@ -20,7 +21,6 @@ from sp7_drake.tuning.abstraction import Abstraction, abstraction_yaml  # noqa: 
 from sp7_drake.tuning.autotune import AutotuneResult, improvement_percent  # noqa: E402
 from sp7_drake.tuning.evaluate import Evaluation  # noqa: E402
 from sp7_drake.tuning.maps import nearest_abstraction  # noqa: E402
-from sp7_drake.tuning.params_yaml import params_yaml  # noqa: E402
 
 FIGURE_COLUMNS = ("perceived_error_percent", "peak_workspace_use_percent", "peak_tilt_deg",
                   "peak_tilt_rate_deg_s", "peak_tilt_acceleration_deg_s2", "violations")
@@ -70,8 +70,8 @@ def write_autotune_report(folder: pathlib.Path, result: AutotuneResult, params, 
     """Write every file into folder; return report.json's content."""
     abstraction, note = best_abstraction(result, params)
     (folder / "best_abstract.yaml").write_text(abstraction_yaml(abstraction, note, exact=True))
-    (folder / "best_params.yaml").write_text(params_yaml(params, abstraction,
-                                                         "`sp7 autotune`'s best set"))
+    (folder / result.space.params_file).write_text(
+        result.space.params_text(params, abstraction, "`sp7 autotune`'s best set"))
     rows, columns = history_table(result)
     write_csv(folder / "history.csv", rows, columns)
     report = {**settings, "evaluations": len(result.history), "interrupted": result.interrupted,

@@ -147,3 +147,30 @@ def _combine(parts) -> Evaluation:
         peak_tilt_rate_deg_s=max(p[5] for p in parts),
         peak_tilt_acceleration_deg_s2=max(p[6] for p in parts),
         violations=tuple(v for p in parts for v in p[7]))
+
+
+def evaluate_mpc(param_sets: Sequence, motions: Sequence[JudgedMotion],
+                 perception: PerceptionParams, head_above_platform_m: float,
+                 kind: str = "mpc", mca: ClassicalMcaParams | None = None) -> list[Evaluation]:
+    """Every MPC parameter set's (sp7_drake.mpc.params.MpcParams) Evaluation over motions:
+    each run through the MPC cueing's Diagram (kind "mpc" or "mpc-preview", the classical
+    set mca giving the box, envelope and tilt limits it shares) and judged as evaluate
+    judges the classical sets."""
+    from sp7_drake.mca.pipeline import Cueing
+    from sp7_drake.mca.simulate import simulate_mca
+
+    mca = mca if mca is not None else ClassicalMcaParams()
+    thresholds = thresholds_si(perception.thresholds)
+    out = []
+    for params in param_sets:
+        cueing = Cueing(kind, params, perception, head_above_platform_m)
+        parts = []
+        for motion in motions:
+            if abs(motion.dt - mca.dt) > 1e-12:
+                raise ValueError(f"{motion.name}: sampled every {motion.dt} s, the MCA "
+                                 f"every {mca.dt} s")
+            run = simulate_mca(mca, motion.values, cueing=cueing)
+            parts.append(_judge_one(mca, run.platform_reference, run.tilt, motion, perception,
+                                    thresholds, head_above_platform_m))
+        out.append(_combine(parts))
+    return out

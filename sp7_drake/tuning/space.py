@@ -39,6 +39,16 @@ class SearchSpace:
     def bounds(self) -> tuple[float, float]:
         return LOWEST, HIGHEST
 
+    params_file = "best_params.yaml"
+    """The name of `sp7 autotune`'s file of the best set."""
+
+    def params_text(self, params: ClassicalMcaParams, abstraction: Abstraction,
+                    origin: str) -> str:
+        """The parameter file of params (loadable by `sp7 mca --params`)."""
+        from sp7_drake.tuning.params_yaml import params_yaml
+
+        return params_yaml(params, abstraction, origin)
+
     def to_params(self, x, base: ClassicalMcaParams | None = None) -> ClassicalMcaParams:
         """The MCA parameters of point x (levels clipped into [0, 100])."""
         x = np.clip(np.asarray(x, dtype=float), LOWEST, HIGHEST)
