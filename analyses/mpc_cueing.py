@@ -1,8 +1,12 @@
-"""The model-predictive cueing against the classical washout, judged: every built-in scenario
-and the lab's X-Plane recording through `sp7 mca`'s Diagram with --cueing classical, mpc and
-mpc-preview, and the classical set autotuned on these same motions (sp7 autotune's CMA-ES over
-the abstraction layer: the classical MCA at its best here), each run judged by the cueing judge
-(sp7_drake.perception, Young & Oman).
+"""The model-predictive cueing against the classical washout, judged: every built-in scenario,
+the lab's X-Plane recording and a held-out motion through `sp7 mca`'s Diagram with --cueing
+classical, mpc and mpc-preview, and the classical set autotuned on the scenarios and the
+recording (sp7 autotune's CMA-ES over the abstraction layer: the classical MCA at its best on
+them), each run judged by the cueing judge (sp7_drake.perception, Young & Oman).
+
+Held out: the car + flight mix of sp7_drake.motion.holdout, which neither the autotuner nor
+the choice of the MPC's shipped weights has seen. (The only real recording in the repository
+is the X-Plane flight, which the MPC's weights were chosen on.)
 
 Per input and channel the normalised perceived RMS error; over all inputs the mean of the
 specific-force errors (fx, fy), each rotational channel's mean, the overall score, the
@@ -38,6 +42,8 @@ from sp7_drake.perception.params import PerceptionParams  # noqa: E402
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from perceived_cueing import inputs  # noqa: E402
 
+from sp7_drake.motion.holdout import NAME, car_flight_mix  # noqa: E402
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
 KINDS = ("classical", "autotuned", "mpc", "mpc-preview")
 
@@ -61,19 +67,22 @@ def autotuned(motions: dict, perception: PerceptionParams, head: float, evaluati
 
 
 def judged_runs(quick: bool = False, evaluations: int = 200) -> list[dict]:
-    """One row per (input, cueing): per channel nrmse, score, box use, tilt peaks, timing."""
+    """One row per (input, cueing): per channel nrmse, score, box use, tilt peaks, timing;
+    held_out says whether the input was left out of the tuning."""
     mca, perception = ClassicalMcaParams(), PerceptionParams()
     seat = Sp7Geometry().seat_height_m
     head = seat + perception.head.height_above_seat_m
     lower, upper = box_bounds(mca.workspace)
     neutral = np.array(neutral_pose(mca))
     motions = inputs(mca.sample_rate_hz)
+    held_out = {NAME: car_flight_mix(mca.sample_rate_hz).values}
     if quick:
         motions = {name: motions[name][:int(6 * mca.sample_rate_hz)]
                    for name in ("braking", "lane_change")}
+        held_out = {NAME: held_out[NAME][int(42 * mca.sample_rate_hz):]}  # the turn, landing
     tuned = autotuned(motions, perception, head, evaluations)
     rows = []
-    for name, motion in motions.items():
+    for name, motion in {**motions, **held_out}.items():
         for kind in KINDS:
             cueing = None if kind in ("classical", "autotuned") else \
                 Cueing(kind, MpcParams(), perception, head)
@@ -84,7 +93,7 @@ def judged_runs(quick: bool = False, evaluations: int = 200) -> list[dict]:
             use = 100.0 * np.abs(pose - neutral) / half
             rate = np.diff(np.vstack([np.zeros((1, 2)), run.tilt]), axis=0) / mca.dt
             acceleration = np.diff(np.vstack([np.zeros((1, 2)), rate]), axis=0) / mca.dt
-            row = {"input": name, "cueing": kind,
+            row = {"input": name, "cueing": kind, "held_out": name in held_out,
                    "score": block["overall_score_percent"],
                    "peak_box_use_percent": float(use[:, 0:5].max()),
                    "outside_box": int(np.sum((pose < lower - 1e-9) | (pose > upper + 1e-9))),
@@ -101,12 +110,13 @@ def judged_runs(quick: bool = False, evaluations: int = 200) -> list[dict]:
     return rows
 
 
-def means(rows: list[dict]) -> dict:
-    """Per cueing: the mean over the inputs of (fx, fy), of each rotational channel, the
-    score."""
+def means(rows: list[dict], held_out: bool | None = None) -> dict:
+    """Per cueing: the mean over the inputs (held_out True/False: only those; None: all) of
+    (fx, fy), of each channel, the score."""
     out = {}
     for kind in KINDS:
-        mine = [r for r in rows if r["cueing"] == kind]
+        mine = [r for r in rows if r["cueing"] == kind
+                and (held_out is None or r["held_out"] == held_out)]
         out[kind] = {"specific_force": float(np.mean([(r["fx_nrmse"] + r["fy_nrmse"]) / 2
                                                       for r in mine])),
                      "score": float(np.mean([r["score"] for r in mine]))}
@@ -162,16 +172,17 @@ def main(argv=None) -> dict:
               + f"  {r['peak_box_use_percent']:4.0f}  {r['tilt_rate_deg_s']:.2f}, "
                 f"{r['tilt_acceleration_deg_s2']:.3f}")
     summary = means(rows)
-    base = summary["classical"]
-    for kind in KINDS:
-        m = summary[kind]
-        below = 100.0 * (1.0 - m["specific_force"] / base["specific_force"])
-        print(f"mean over the inputs, {kind}: (fx, fy) {m['specific_force']:.3f} ({below:+.1f} % "
-              f"below classical), wx {m['wx']:.3f}, wy {m['wy']:.3f}, wz {m['wz']:.3f}, fz "
-              f"{m['fz']:.3f}, score {m['score']:.1f}")
+    for label, part in (("over every input", summary), ("held out", means(rows, True))):
+        base = part["classical"]
+        for kind in KINDS:
+            m = part[kind]
+            below = 100.0 * (1.0 - m["specific_force"] / base["specific_force"])
+            print(f"mean {label}, {kind}: (fx, fy) {m['specific_force']:.3f} ({below:+.1f} % "
+                  f"below classical), wx {m['wx']:.3f}, wy {m['wy']:.3f}, wz {m['wz']:.3f}, "
+                  f"fz {m['fz']:.3f}, score {m['score']:.1f}")
     outside = sum(r["outside_box"] for r in rows)
     print(f"samples outside the box: {outside}; wrote {args.out}/mpc_cueing.csv, mpc_cueing.png")
-    return {"rows": rows, "means": summary}
+    return {"rows": rows, "means": summary, "held_out_means": means(rows, True)}
 
 
 if __name__ == "__main__":

@@ -77,7 +77,8 @@ def main(argv=None) -> dict:
               f"fallbacks {run.mpc['fallbacks']}; the Diagram {run.realtime_factor:.1f}x real "
               f"time ({run.realtime_factor / classical.realtime_factor:.2f} of the classical)")
         figures[kind] = {"step_ms": steps, "realtime": run.realtime_factor,
-                         "fallbacks": run.mpc["fallbacks"]}
+                         "fallbacks": run.mpc["fallbacks"],
+                         "time_limit_exits": run.mpc["statuses"].get("time limit", 0)}
     # The solvers on the same QPs: re-run the causal MPC outside the Diagram, keeping them.
     from sp7_drake.mpc.controller import MpcController
 

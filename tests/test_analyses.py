@@ -117,6 +117,7 @@ def test_mpc_cueing_quick_judges_every_cueing_inside_the_box(tmp_path):
     result = load("mpc_cueing").main(["--out", str(tmp_path), "--quick"])
     rows = result["rows"]
     assert {r["cueing"] for r in rows} == {"classical", "autotuned", "mpc", "mpc-preview"}
+    assert {r["input"] for r in rows if r["held_out"]} == {"car_flight_mix"}
     for r in rows:
         assert r["outside_box"] == 0, r
         assert r["tilt_rate_deg_s"] <= 3.0 + 1e-6 and r["tilt_acceleration_deg_s2"] <= 0.3 + 1e-6

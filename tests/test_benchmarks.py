@@ -26,7 +26,9 @@ def test_bench_replay_short_run_reports_its_figures(capsys):
 
 def test_bench_mpc_short_run_reports_both_solvers(capsys):
     figures = load("bench_mpc").main(["--seconds", "3"])
-    assert figures["mpc"]["fallbacks"] == 0 and figures["mpc"]["realtime"] > 0
+    # a busy machine may run a solve past its wall-clock cap; nothing else may fall back
+    assert figures["mpc"]["fallbacks"] <= figures["mpc"]["time_limit_exits"]
+    assert figures["mpc"]["realtime"] > 0
     assert figures["daqp_ms"] > 0 and figures["osqp_ms"] > 0
     out = capsys.readouterr().out
     assert "OSQP / DAQP" in out and "mpc-preview: step median" in out

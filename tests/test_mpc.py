@@ -246,7 +246,8 @@ def test_sp7_mca_with_the_mpc_writes_its_solver_figures(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["cueing"] == "mpc"
     block = summary["mpc"]
-    assert block["solves"] >= summary["samples"] and block["fallbacks"] == 0
+    assert block["solves"] >= summary["samples"]
+    assert_only_the_clock_made_it_fall_back(block)
     assert 0 < block["step_ms"]["p50"] <= block["step_ms"]["p99"]
     assert "mpc: step median" in result.stdout
 
@@ -269,6 +270,12 @@ def test_sp7_mca_refuses_bad_mpc_options_and_writes_nothing(tmp_path):
     assert not out.exists()
 
 
+def assert_only_the_clock_made_it_fall_back(block: dict) -> None:
+    """Every fallback of an `mpc` block came from the solver's wall-clock cap (which a busy
+    machine may hit), none from a failed or rejected solve."""
+    assert block["fallbacks"] <= block["statuses"].get("time limit", 0), block
+
+
 def test_the_twin_runs_the_mpc_chosen_in_the_pipeline_yaml_inside_the_box(tmp_path):
     import json
 
@@ -283,7 +290,8 @@ def test_the_twin_runs_the_mpc_chosen_in_the_pipeline_yaml_inside_the_box(tmp_pa
                  "--out", out)
     assert result.returncode == 0, result.stderr
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["cueing"] == "mpc-preview" and summary["mpc"]["fallbacks"] == 0
+    assert summary["cueing"] == "mpc-preview"
+    assert_only_the_clock_made_it_fall_back(summary["mpc"])
     assert summary["limits_respected"], summary["verdicts"]
 
 

@@ -127,3 +127,13 @@ def test_sp7_autotune_cueing_mpc_refuses_bad_input_and_writes_nothing(tmp_path, 
     assert result.returncode == 2, result.stderr
     assert message in result.stderr
     assert not out.exists()
+
+
+def test_sp7_tune_cueing_mpc_refuses_a_bad_base_naming_its_field(tmp_path):
+    base = tmp_path / "base.yaml"
+    base.write_text("perceived:\n  fx: 1.0\n  wy: -2.0\n")
+    out = tmp_path / "mpc.yaml"
+    result = sp7("tune", "--preset", "car", "--cueing", "mpc", "--base", base, "--out", out)
+    assert result.returncode == 2
+    assert "base.yaml:3" in result.stderr and "perceived.wy" in result.stderr
+    assert not out.exists()
