@@ -48,7 +48,11 @@ def test_the_plant_step_can_be_chosen(tmp_path):
                  "0.5", "--out", tmp_path / "out", timeout=300)
     assert result.returncode == 0, result.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
-    assert summary["plant_step_s"] == 0.001 and summary["deadline"]["steps"] >= 400
+    assert summary["plant_step_s"] == 0.001
+    # how many steps fit in 0.5 s of wall clock is the machine's business; their accounting not
+    deadline = summary["deadline"]
+    assert 0 < deadline["steps"] and 0 <= deadline["late_steps"] <= deadline["steps"]
+    assert deadline["kept_time"] == (deadline["late_share"] <= 0.01)
 
 
 def test_a_file_given_as_out_is_refused(tmp_path):

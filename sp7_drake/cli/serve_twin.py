@@ -34,8 +34,11 @@ outputs in DIR (written when the server stops: Ctrl-C, SIGTERM or --duration):
   targets.csv    every target received: arrival time, packet_id, command, source, outcome
                  (executed, clamped, rejected), its values (m, rad, m/s, rad/s)
   events.csv     every session event and every rejected datagram with the reason
-  summary.json   datagram and session counts, step deadline misses, MOTION_DATA sent, the
-                 true pose against the box
+  summary.json   datagram and session counts, step deadline misses (deadline.kept_time: at
+                 most 1 % of the plant steps late), MOTION_DATA sent, the true pose against
+                 the box
+While it runs, a warning on stderr (at most every 10 s) when more than 1 % of a second's plant
+steps were late: the machine cannot run the twin in real time at this --time-step.
 """
 
 MIN_STEP_S, MAX_STEP_S = 2.5e-4, 5e-3
@@ -125,7 +128,8 @@ def run(args) -> int:
     print(f"served {summary['simulated_s']:.1f} s: {summary['datagrams']} datagrams "
           f"({summary['session']['accepted']} accepted, {summary['session']['rejected']} "
           f"rejected), {summary['targets_executed']} targets, {summary['motion_data_sent']} "
-          f"MOTION_DATA; late steps {deadline['late_steps']} of {deadline['steps']}; true pose "
+          f"MOTION_DATA; late steps {deadline['late_steps']} of {deadline['steps']} "
+          f"({'kept time' if deadline['kept_time'] else 'did NOT keep real time'}); true pose "
           f"{'inside' if summary['true_pose_inside_box'] else 'OUTSIDE'} the box; "
           f"wrote {args.out}")
     return 0

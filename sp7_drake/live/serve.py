@@ -20,12 +20,14 @@ import math
 import pathlib
 import select
 import struct
+import sys
 import time
 
 import numpy as np
 
 from sp7_drake.live.controller import TwinController
 from sp7_drake.live.controller_twin import TwinStatus
+from sp7_drake.live.deadline import DeadlineMonitor
 from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
 from sp7_drake.live.protocol import FrameError
 from sp7_drake.live.session import WATCHDOG_S, Event
@@ -54,11 +56,15 @@ class ServeOptions:
     scheduling: str = "normal"          # what the process runs at (reported in the summary)
 
 
+def _warn_on_stderr(text: str) -> None:
+    print(f"serve-twin: warning: {text}", file=sys.stderr, flush=True)
+
+
 class TwinServer:
     """Build with the pipeline parts and an output folder (the staging folder), then run."""
 
     def __init__(self, parts, options: ServeOptions, out: pathlib.Path, meshcat=None,
-                 clock=time.monotonic):
+                 clock=time.monotonic, warn=None):
         self.options = options
         self.parts = parts
         self.clock = clock
@@ -87,9 +93,7 @@ class TwinServer:
             self._opened = opened.pop_all()
         self._events_logged = 0
         self.counts = {"datagrams": 0, "motion_data_sent": 0, "replies": 0}
-        self.late_steps = 0
-        self.steps = 0
-        self.worst_lateness_s = 0.0
+        self.deadline = DeadlineMonitor(warn or _warn_on_stderr)
         self._max_beyond = np.full(6, -np.inf)
         self._yaw_range = [math.inf, -math.inf]
         self.started_monotonic = None
@@ -163,11 +167,9 @@ class TwinServer:
                     continue
                 self.twin.advance_to(next_sim)
                 done = self.clock() - start
-                self.steps += steps_per_period
                 lateness = done - (next_sim + period)
+                self.deadline.record(next_sim, steps_per_period, lateness)
                 if lateness > 0:
-                    self.late_steps += steps_per_period
-                    self.worst_lateness_s = max(self.worst_lateness_s, lateness)
                     self.session.events.append(Event(done, "late", (
                         f"the period ending at {next_sim:.4f} s finished "
                         f"{1e3 * lateness:.2f} ms after its deadline")))
@@ -209,9 +211,7 @@ class TwinServer:
             "loop_model": self.parts.plant_options.loop_model,
             "command_rate_hz": self.options.command_rate_hz,
             "scheduling": self.options.scheduling,
-            "deadline": {"steps": self.steps, "late_steps": self.late_steps,
-                         "late_share": self.late_steps / self.steps if self.steps else 0.0,
-                         "worst_lateness_ms": 1e3 * self.worst_lateness_s},
+            "deadline": self.deadline.summary(),
             "datagrams": self.counts["datagrams"],
             "session": dict(self.session.counts),
             "targets_executed": self.controller.targets_executed,
