@@ -32,6 +32,10 @@ def test_mca_on_a_scenario_writes_every_output(tmp_path):
     assert data.shape == (summary["samples"], 15)
     np.testing.assert_allclose(np.diff(data[:, 0]), 1 / 125.0, rtol=1e-6)
     assert summary["inside_workspace"] is True
+    assert summary["verdicts"] == {"reference_inside_workspace": True,
+                                   "tilt_within_thresholds": True}
+    assert summary["limits_respected"] is True
+    assert "limits respected" in result.stdout
     assert set(summary["peak_workspace_use_percent"]) == {"surge", "sway", "heave", "roll",
                                                           "pitch", "yaw"}
     assert 0.0 < summary["peak_workspace_use_percent"]["surge"] <= 100.0
@@ -445,3 +449,38 @@ def test_tilt_limits_hold_in_the_csv_at_1_khz(tmp_path):
     assert np.degrees(np.abs(acceleration)).max() <= 0.3 * (1 + 1e-6)
     assert np.degrees(np.abs(rate)).max() <= 3.0 * (1 + 1e-9)
     assert np.degrees(np.abs(acceleration)).max() > 0.29  # the limiter was at work
+
+
+def test_the_reference_verdicts_catch_a_tilt_beyond_its_threshold():
+    from sp7_drake.mca.summary import reference_verdicts
+
+    figures = {"inside_workspace": True,
+               "peak_tilt_rate_deg_s": {"roll": 2.0, "pitch": 3.2},
+               "tilt_rate_limit_deg_s": {"roll": 3.0, "pitch": 3.0},
+               "peak_tilt_acceleration_deg_s2": {"roll": 0.1, "pitch": 0.1},
+               "tilt_acceleration_limit_deg_s2": {"roll": 0.3, "pitch": 0.3}}
+    assert reference_verdicts(figures) == {"reference_inside_workspace": True,
+                                           "tilt_within_thresholds": False}
+    figures["peak_tilt_rate_deg_s"]["pitch"] = 2.9
+    figures["inside_workspace"] = False
+    assert reference_verdicts(figures) == {"reference_inside_workspace": False,
+                                           "tilt_within_thresholds": True}
+
+
+def test_a_file_out_refuses_its_own_input_and_an_existing_file_without_force(tmp_path):
+    poses = tmp_path / "poses.csv"
+    poses.write_text("t,x,y,z,roll,pitch,yaw\n0,0,0,0.401,0,0,0\n0.1,0.01,0,0.401,0,0,0\n")
+    before = poses.read_text()
+    same = sp7("ik", poses, "--out", poses)
+    assert same.returncode == 2 and "is this command's input" in same.stderr
+    assert poses.read_text() == before
+    joints = tmp_path / "joints.csv"
+    joints.write_text("keep me")
+    kept = sp7("ik", poses, "--out", joints)
+    assert kept.returncode == 2 and "exists; give --force" in kept.stderr
+    assert joints.read_text() == "keep me"
+    replaced = sp7("ik", poses, "--out", joints, "--force")
+    assert replaced.returncode == 0, replaced.stderr
+    assert joints.read_text().startswith("t,crank_0")
+    forced_onto_input = sp7("ik", poses, "--out", poses, "--force")
+    assert forced_onto_input.returncode == 2 and poses.read_text() == before

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import pathlib
 
+from sp7_drake.cli.simulate import add_file_force_option, check_file_destination
+
 
 def add_parser(subparsers) -> None:
     for name, what, columns_in, columns_out in (
@@ -23,8 +25,11 @@ def add_parser(subparsers) -> None:
                    "(exit 2, nothing written).",
             formatter_class=argparse.RawDescriptionHelpFormatter)
         p.add_argument("input", type=pathlib.Path, metavar="INPUT.csv")
-        p.add_argument("--out", type=pathlib.Path, required=True, metavar="OUTPUT.csv")
+        p.add_argument("--out", type=pathlib.Path, required=True, metavar="OUTPUT.csv",
+                       help="the CSV to write (not the input; an existing file only with "
+                            "--force)")
         add_geometry_option(p)
+        add_file_force_option(p)
 
 
 def add_geometry_option(parser: argparse.ArgumentParser) -> None:
@@ -45,6 +50,7 @@ def run_ik(args) -> int:
     from sp7_drake.mechanism.geometry import leg_vectors
     from sp7_drake.mechanism.joint_io import poses_to_joints
 
+    check_file_destination(args.out, "--out", (args.input, args.geometry), args.force)
     rows = poses_to_joints(leg_vectors(geometry_of(args.geometry)), args.input, args.out)
     print(f"wrote {args.out}: {rows} rows of joint angles")
     return 0
@@ -54,6 +60,7 @@ def run_fk(args) -> int:
     from sp7_drake.mechanism.geometry import leg_vectors
     from sp7_drake.mechanism.joint_io import joints_to_poses
 
+    check_file_destination(args.out, "--out", (args.input, args.geometry), args.force)
     geometry = geometry_of(args.geometry)
     rows = joints_to_poses(leg_vectors(geometry), args.input, args.out, geometry.home_height_m)
     print(f"wrote {args.out}: {rows} rows of poses")

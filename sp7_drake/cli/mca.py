@@ -23,7 +23,8 @@ outputs in DIR:
                   tilt_pitch: one row per MCA sample; m, rad (Drake RollPitchYaw), m/s, rad/s
   summary.json    realtime_factor, duration, samples, peak use of each workspace axis [%],
                   peak tilt rate [deg/s] and acceleration [deg/s^2], tilt limiter activity,
-                  input gaps; with --cueing mpc/mpc-preview an `mpc` block (per-sample step
+                  input gaps, verdicts (reference_inside_workspace, tilt_within_thresholds)
+                  and limits_respected as in the twin's; with --cueing mpc/mpc-preview an `mpc` block (per-sample step
                   time percentiles [ms], solver iterations and statuses, fallbacks to the
                   previous plan, active constraints)
   *.png           input vs reference per axis, tilt against its limits, workspace use
@@ -163,7 +164,9 @@ def run_mca_job(params, motion, tail_s: float, duration_s: float | None,
     use = summary["peak_workspace_use_percent"]
     print(f"{motion.source}: {summary['samples']} samples, {summary['duration_s']:.1f} s "
           f"simulated at {summary['realtime_factor']:.0f}x real time")
-    print("peak workspace use [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in use.items()))
+    print("peak workspace use [%]: " + ", ".join(f"{k} {v:.0f}" for k, v in use.items())
+          + ("; limits respected" if summary["limits_respected"] else "; LIMITS BROKEN: "
+             + ", ".join(k for k, ok in summary["verdicts"].items() if not ok)))
     print(perception_line(summary["perception"]))
     if run.mpc is not None:
         steps = run.mpc["step_ms"]

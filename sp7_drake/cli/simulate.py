@@ -99,13 +99,28 @@ MAX_DIAGRAM_DEPTH = 100
 run, the twin, the MCA, its channels)."""
 
 
-def check_file_destination(path: pathlib.Path, option: str) -> None:
-    """Refuse, before any work, a file destination that is a folder or lies below a file."""
+def check_file_destination(path: pathlib.Path, option: str, inputs=(),
+                           force: bool | None = None) -> None:
+    """Refuse, before any work, a file destination that is a folder or lies below a file,
+    that is one of the command's inputs (whatever force says), or (force given and false)
+    a file that exists."""
     if path.is_dir():
         raise ArgumentError(f"{option} {path}: is a folder, not a file")
     for folder in path.resolve().parents:
         if folder.exists() and not folder.is_dir():
             raise ArgumentError(f"{option} {path}: {folder} exists and is not a folder")
+    for source in inputs:
+        if source is not None and path.resolve() == pathlib.Path(source).resolve():
+            raise ArgumentError(f"{option} {path}: is this command's input; write elsewhere")
+    if force is False and path.exists():
+        raise ArgumentError(f"{option} {path}: exists; give --force to replace it")
+
+
+def add_file_force_option(parser) -> None:
+    """--force for a command that writes one file: replace it when it exists."""
+    parser.add_argument("--force", action="store_true",
+                        help="replace --out when the file exists (never an input of the "
+                             "command)")
 
 
 def split_files(files: list[pathlib.Path], input_path: pathlib.Path | None):
@@ -308,7 +323,9 @@ def _add_diagram_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("diagram", nargs="?", type=pathlib.Path, metavar="DIAGRAM.yaml",
                    help="pipeline description: the full twin (default: the values of "
                         "diagrams/sp7_full.yaml) or the MCA alone (diagrams/sp7_mca_only.yaml)")
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.svg|FILE.dot")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="FILE.svg|FILE.dot",
+                   help="the drawing to write: an SVG (needs Graphviz's dot) or the DOT text")
+    add_file_force_option(p)
     p.add_argument("--depth", type=int, default=2,
                    help="nesting levels to expand (default 2: the run and the twin's stages)")
     return p
@@ -321,7 +338,7 @@ def run_diagram(args) -> int:
     from sp7_drake.outputs import staged_file
     from sp7_drake.twin.pipeline import MakePipelineDiagram, load_pipeline_parts
 
-    check_file_destination(args.out, "--out")
+    check_file_destination(args.out, "--out", (args.diagram,), args.force)
     if not 0 <= args.depth <= MAX_DIAGRAM_DEPTH:
         raise ArgumentError(f"--depth must lie in [0, {MAX_DIAGRAM_DEPTH}], got {args.depth}")
     if args.out.suffix not in (".svg", ".dot"):

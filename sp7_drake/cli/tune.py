@@ -50,6 +50,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--base", type=pathlib.Path, metavar="PARAMS.yaml",
                    help="parameters for the fields the layer does not move, the MCA's or "
                         "with --cueing mpc the MPC's (default: the shipped ones)")
+    p.add_argument("--force", action="store_true",
+                   help="replace --out when the file exists (never one of the inputs)")
     p.add_argument("--out", type=pathlib.Path, metavar="FILE",
                    help="the MCA parameter file to write (with --from: the values' YAML)")
 
@@ -64,7 +66,8 @@ def run(args) -> int:
         if not (math.isfinite(value) and 0.0 <= value <= 100.0):
             raise ArgumentError(f"--{name} must lie in [0, 100], got {value}")
     if args.out is not None:
-        check_file_destination(args.out, "--out")
+        check_file_destination(args.out, "--out", (args.abstraction, args.from_params,
+                                                   args.base), args.force)
     if args.from_params is not None:
         if args.cueing != "classical":
             raise ArgumentError("--from reads classical MCA parameters; with --cueing mpc give "

@@ -53,4 +53,18 @@ def summarize(params: ClassicalMcaParams, reference: np.ndarray, tilt: np.ndarra
                                            for a in TILT_AXES},
     }
     out["inside_workspace"] = bool(np.all(use <= 100.0 + 1e-9))
+    out["verdicts"] = reference_verdicts(out)
+    out["limits_respected"] = all(out["verdicts"].values())
     return out
+
+
+def reference_verdicts(summary: dict) -> dict[str, bool]:
+    """The limits a platform reference must keep, from summarize's figures: inside the
+    prescribed box, the tilt's rate and acceleration within their thresholds (the names of
+    the twin's verdicts, sp7_drake.twin.report)."""
+    tilt_ok = all(summary["peak_tilt_rate_deg_s"][a] <= summary["tilt_rate_limit_deg_s"][a]
+                  * (1 + 1e-6) and summary["peak_tilt_acceleration_deg_s2"][a]
+                  <= summary["tilt_acceleration_limit_deg_s2"][a] * (1 + 1e-6)
+                  for a in summary["peak_tilt_rate_deg_s"])
+    return {"reference_inside_workspace": bool(summary["inside_workspace"]),
+            "tilt_within_thresholds": bool(tilt_ok)}

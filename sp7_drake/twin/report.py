@@ -16,7 +16,8 @@ import numpy as np  # noqa: E402
 from sp7_drake.mca.params import ClassicalMcaParams  # noqa: E402
 from sp7_drake.mca.report import REFERENCE_COLUMNS  # noqa: E402
 from sp7_drake.outputs import write_csv  # noqa: E402
-from sp7_drake.mca.summary import POSE_AXES, summarize, workspace_use  # noqa: E402
+from sp7_drake.mca.summary import (  # noqa: E402
+    POSE_AXES, reference_verdicts, summarize, workspace_use)
 from sp7_drake.mechanism.joint_io import POSE_COLUMNS  # noqa: E402
 from sp7_drake.drives.params import ActuatorParams  # noqa: E402
 from sp7_drake.drives.joint_drives import drive_arrays  # noqa: E402
@@ -115,14 +116,9 @@ def verdicts(params: ClassicalMcaParams, reference: dict, true_use: np.ndarray,
     against the prescribed box (use <= 100 %), the reference's tilt rate and acceleration
     against their thresholds, and every drive below its torque and speed limits (a drive at
     its limit could not do what it was asked)."""
-    tilt_ok = all(reference["peak_tilt_rate_deg_s"][a] <= reference["tilt_rate_limit_deg_s"][a]
-                  * (1 + 1e-6) and reference["peak_tilt_acceleration_deg_s2"][a]
-                  <= reference["tilt_acceleration_limit_deg_s2"][a] * (1 + 1e-6)
-                  for a in reference["peak_tilt_rate_deg_s"])
     return {
         "true_pose_inside_workspace": bool(np.all(true_use <= 100.0 + 1e-9)),
-        "reference_inside_workspace": bool(reference["inside_workspace"]),
-        "tilt_within_thresholds": bool(tilt_ok),
+        **reference_verdicts(reference),
         "drive_torques_below_limits": bool(np.all(torque_peak < torque_limit)),
         "drive_speeds_below_limits": bool(np.all(speed_peak < speed_limit)),
     }
