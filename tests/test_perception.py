@@ -133,7 +133,10 @@ def test_metrics_do_not_depend_on_the_clock_and_are_symmetric():
     b = judge_cueing(PARAMS, t + 1e4, vehicle, pose, 0.1).block  # dt rounds in the 12th digit
     for name, m in a["channels"].items():
         for key, value in m.items():
-            assert b["channels"][name][key] == pytest.approx(value, rel=1e-6, abs=1e-12), key
+            if value is None or isinstance(value, str):  # no lag, and why
+                assert b["channels"][name][key] == value, key
+            else:
+                assert b["channels"][name][key] == pytest.approx(value, rel=1e-6, abs=1e-12), key
     rng = np.random.default_rng(1)
     x, y = rng.normal(size=500), rng.normal(size=500)
     forward, backward = channel_metrics(x, y, 0.1, DT), channel_metrics(y, x, 0.1, DT)

@@ -9,8 +9,11 @@ channel's perception threshold:
   to feel (the threshold keeps a channel the vehicle hardly moves from dividing by ~0);
 - correlation: Pearson's r of p and v (None when either is constant, or varies by less than
   floating point can square);
-- lag_s: the delay of p behind v that maximises their cross-correlation (0..MAX_LAG_S;
-  0 when either is constant);
+- lag_s: the delay of p behind v that maximises their cross-correlation (negative: p leads),
+  searched within +-half the period of v's mean frequency (its power spectrum's centroid;
+  between MIN_LAG_WINDOW_S and MAX_LAG_S), since a correlation repeats after a period; None,
+  with lag_note saying why, when either is constant or the peak lies at the window's edge
+  (the correlation still grows there: the signals do not tell a lag);
 - false_cue_percent: share of samples where |p| > T and the vehicle's signal is below its
   threshold or of the opposite sign;
 - missing_cue_percent: share of samples where |v| > T and |p| <= T.
@@ -30,8 +33,10 @@ import scipy.signal
 
 from sp7_drake.perception.models import CHANNELS
 
-MAX_LAG_S = 2.0
+MAX_LAG_S = 5.0
 """Longest lag searched by the cross-correlation [s]."""
+MIN_LAG_WINDOW_S = 0.25
+"""Shortest search window [s] (a fast signal's half period; a few samples at least)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,9 +44,10 @@ class ChannelMetrics:
     rms_error: float
     normalised_rms_error: float
     correlation: float | None
-    lag_s: float
+    lag_s: float | None
     false_cue_percent: float
     missing_cue_percent: float
+    lag_note: str | None = None
 
 
 def lag_of(reference: np.ndarray, delayed: np.ndarray, dt: float, max_lag_s: float) -> float:
@@ -54,6 +60,36 @@ def lag_of(reference: np.ndarray, delayed: np.ndarray, dt: float, max_lag_s: flo
     full = scipy.signal.correlate(b, a, mode="full", method="fft")  # [len(a) - 1 + s]: lag s
     centre = len(a) - 1
     return float(np.argmax(full[centre:centre + max_shift + 1])) * dt
+
+
+def lag_window_s(reference: np.ndarray, dt: float) -> float:
+    """Half the period of reference's mean frequency (the centroid of its power spectrum,
+    its mean removed) [s], within [MIN_LAG_WINDOW_S, MAX_LAG_S]."""
+    a = reference - reference.mean()
+    power = np.abs(np.fft.rfft(a)) ** 2
+    frequencies = np.fft.rfftfreq(len(a), dt)
+    if power[1:].sum() <= 0.0:
+        return MAX_LAG_S
+    centroid = float((frequencies[1:] * power[1:]).sum() / power[1:].sum())
+    return float(np.clip(0.5 / centroid, MIN_LAG_WINDOW_S, MAX_LAG_S))
+
+
+def signed_lag(reference: np.ndarray, delayed: np.ndarray, dt: float) -> tuple[float | None, str | None]:
+    """(lag [s], None) of delayed behind reference (negative: it leads) at the
+    cross-correlation's peak within +-lag_window_s, or (None, why) when there is none."""
+    a, b = reference - reference.mean(), delayed - delayed.mean()
+    if not (np.any(a) and np.any(b)):
+        return None, "a signal is constant"
+    window = lag_window_s(reference, dt)
+    shift = min(int(round(window / dt)), len(a) - 1)
+    full = scipy.signal.correlate(b, a, mode="full", method="fft")  # [len(a) - 1 + s]: lag s
+    centre = len(a) - 1
+    part = full[centre - shift:centre + shift + 1]
+    k = int(np.argmax(part)) - shift
+    if shift > 0 and abs(k) == shift:
+        return None, (f"the correlation peaks at the edge of its +-{window:.2f} s window: the "
+                      "signals do not tell a lag")
+    return round(k * dt, 9), None
 
 
 def false_and_missing(vehicle: np.ndarray, platform: np.ndarray, threshold: float):
@@ -82,9 +118,10 @@ def channel_metrics(vehicle: np.ndarray, platform: np.ndarray, threshold: float,
             r = float(np.corrcoef(vehicle, platform)[0, 1])
         correlation = r if np.isfinite(r) else None  # variances below the float range
     false, missing = false_and_missing(vehicle, platform, threshold)
+    lag, lag_note = signed_lag(vehicle, platform, dt)
     return ChannelMetrics(
         rms_error=rms_error, normalised_rms_error=normalised, correlation=correlation,
-        lag_s=lag_of(vehicle, platform, dt, MAX_LAG_S),
+        lag_s=lag, lag_note=lag_note,
         false_cue_percent=100.0 * float(false.mean()),
         missing_cue_percent=100.0 * float(missing.mean()))
 

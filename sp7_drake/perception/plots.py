@@ -43,8 +43,9 @@ def perception_figure(perception: Perception, thresholds, title: str) -> plt.Fig
             ax.axhline(sign * limits[j] * scale, color="tab:orange", lw=0.7, ls=":")
         m = channels[name]
         r = "n/a" if m["correlation"] is None else f"{m['correlation']:.2f}"
+        lag = "n/a" if m["lag_s"] is None else f"{m['lag_s']:.2f} s"
         ax.set_title(f"{name}: RMS error {m['rms_error'] * scale:.3g}, normalised "
-                     f"{m['normalised_rms_error']:.2f}, r {r}, lag {m['lag_s']:.2f} s, false "
+                     f"{m['normalised_rms_error']:.2f}, r {r}, lag {lag}, false "
                      f"{m['false_cue_percent']:.1f} %, missing {m['missing_cue_percent']:.1f} %",
                      fontsize=9)
         ax.set_ylabel(_LABELS[j])
