@@ -42,11 +42,13 @@ class Table:
         columns: column names, in the order requested by the caller.
         data: (N, C) float64, columns in ``columns`` order.
         lines: (N,) physical line number of each data row (header = its line).
+        ignored: the file's other columns, not read (read_table's ignore_other).
     """
 
     columns: tuple[str, ...]
     data: np.ndarray
     lines: np.ndarray
+    ignored: tuple[str, ...] = ()
 
 
 def _fmt(x: float) -> str:
@@ -106,7 +108,8 @@ def _parse_rows(path, text: str) -> tuple[list[list[str]], list[int]]:
     return rows, lines
 
 
-def _check_header(path, header: list[str], line: int, expected: Sequence[str]) -> None:
+def _check_header(path, header: list[str], line: int, expected: Sequence[str],
+                  ignore_other: bool = False) -> None:
     seen: set[str] = set()
     for name in header:
         if name in seen:
@@ -117,11 +120,13 @@ def _check_header(path, header: list[str], line: int, expected: Sequence[str]) -
     problems = []
     if missing:
         problems.append("missing column(s) " + ", ".join(map(repr, missing)))
-    if unexpected:
-        problems.append("unexpected column(s) " + ", ".join(map(repr, unexpected)))
+    if unexpected and (missing or not ignore_other):
+        problems.append(("unexpected" if not ignore_other else "other") + " column(s) "
+                        + ", ".join(map(repr, unexpected)))
     if problems:
+        wanted = "at least" if ignore_other else "exactly"
         raise MotionInputError(
-            path, line, "; ".join(problems) + f" (expected exactly: {','.join(expected)})"
+            path, line, "; ".join(problems) + f" (expected {wanted}: {','.join(expected)})"
         )
 
 
@@ -151,8 +156,10 @@ def read_table(
     columns: Sequence[str],
     time_column: str | None = None,
     min_rows: int = 2,
+    ignore_other: bool = False,
 ) -> Table:
-    """Read a CSV file whose header is exactly ``columns`` (any order).
+    """Read a CSV file whose header is exactly ``columns`` (any order; with ignore_other,
+    at least them: other columns are not read and are named in ``Table.ignored``).
 
     Args:
         path: the file.
@@ -169,8 +176,17 @@ def read_table(
     if not rows:
         raise MotionInputError(path, None, "file is empty (no header line)")
     header = [cell.strip() for cell in rows[0]]
-    _check_header(path, header, lines[0], columns)
+    _check_header(path, header, lines[0], columns, ignore_other)
     body, body_lines = rows[1:], lines[1:]
+    ignored = tuple(c for c in header if c not in columns)
+    if ignored:  # only the columns read are parsed (another may hold text)
+        for row, line in zip(body, body_lines):
+            if len(row) != len(header):
+                raise MotionInputError(path, line,
+                                       f"expected {len(header)} fields, found {len(row)}")
+        keep = [header.index(c) for c in columns]
+        body = [[row[i] for i in keep] for row in body]
+        header = list(columns)
 
     data = None
     if all(len(row) == len(header) for row in body):
@@ -196,7 +212,7 @@ def read_table(
     body_lines_arr = np.asarray(body_lines, dtype=np.int64)
     if time_column is not None:
         check_increasing(path, data[:, columns.index(time_column)], body_lines_arr)
-    return Table(columns=columns, data=data, lines=body_lines_arr)
+    return Table(columns=columns, data=data, lines=body_lines_arr, ignored=ignored)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

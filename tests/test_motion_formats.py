@@ -225,6 +225,27 @@ def test_phyphox_linear_acceleration_upright_maps_every_axis(tmp_path):
     np.testing.assert_allclose(raw.values[0], [2.0, -0.5, 0.25, -0.3, -0.1, 0.2], atol=1e-9)
 
 
+@pytest.mark.parametrize("unit, scale", [("rad/s", 1.0), ("deg/s", math.pi / 180.0)])
+def test_phyphox_reads_the_gyroscope_in_the_unit_its_header_names(tmp_path, unit, scale):
+    names = ["Time (s)", "Linear Acceleration x (m/s^2)", "Linear Acceleration y (m/s^2)",
+             "Linear Acceleration z (m/s^2)", *[f"Gyroscope {a} ({unit})" for a in "xyz"]]
+    path = write(tmp_path / "Raw Data.csv", phyphox_csv(
+        names, [(0.01 * k, 0.0, 0.0, 0.0, 10.0, -20.0, 30.0) for k in range(20)]))
+    rec = read_recording(path, "phyphox")
+    # lying flat (the default mount): V's x, y, z are the phone's y, -x, z
+    np.testing.assert_allclose(rec.rates[0], np.array([-20.0, -10.0, 30.0]) * scale)
+    assert not any("no gyroscope" in n for n in rec.notes)
+
+
+def test_phyphox_refuses_a_gyroscope_unit_it_does_not_know(tmp_path):
+    names = ["Time (s)", "Linear Acceleration x (m/s^2)", "Linear Acceleration y (m/s^2)",
+             "Linear Acceleration z (m/s^2)", *[f"Gyroscope {a} (rpm)" for a in "xyz"]]
+    path = write(tmp_path / "Raw Data.csv", phyphox_csv(
+        names, [(0.01 * k, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0) for k in range(20)]))
+    with pytest.raises(MotionInputError, match=r"Raw Data.csv:1.*'Gyroscope x \(rpm\)'"):
+        read_recording(path, "phyphox")
+
+
 SENSORLOG_HEADER = ("loggingTime(txt),loggingSample(N),motionTimestamp_sinceReboot(s),"
                     "motionUserAccelerationX(G),motionUserAccelerationY(G),"
                     "motionUserAccelerationZ(G),motionRotationRateX(rad/s),"

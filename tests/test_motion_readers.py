@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from sp7_drake.motion import MotionInputError, read_motion, read_native_csv, read_xplane_sp7_csv, resample
+from sp7_drake.motion.readers import read_recording
 from sp7_drake.motion.signal import Gap
 from sp7_drake.motion.xplane import OGL_TO_ENU, xplane_sp7_kinematics
 from sp7_drake.units import DEG, STANDARD_GRAVITY
@@ -117,15 +118,21 @@ def test_missing_columns_are_named(tmp_path):
     assert "t,fx,fy,fz,wx,wy,wz" in err.reason
 
 
-def test_unexpected_columns_are_named(tmp_path):
-    err = error_of(write(tmp_path, f"{HEADER},speed\n{ROW},3\n1,0,0,0,0,0,0,3\n"))
-    assert err.line == 1
-    assert "unexpected column(s) 'speed'" in err.reason and "missing" not in err.reason
+def test_other_columns_are_ignored_and_named_once(tmp_path):
+    path = write(tmp_path, f"{HEADER},speed,gear\n{ROW},3,D\n1,0,0,0,0,0,0,3,N\n")
+    rec = read_recording(path, "native")
+    assert rec.t.tolist() == [0.0, 1.0]
+    assert any("'speed', 'gear' not read" in note for note in rec.notes)
+
+
+def test_a_row_short_of_the_other_columns_is_refused_at_its_line(tmp_path):
+    err = error_of(write(tmp_path, f"{HEADER},speed\n{ROW},3\n1,0,0,0,0,0,0\n"))
+    assert (err.line, err.reason) == (3, "expected 8 fields, found 7")
 
 
 def test_typo_is_reported_as_missing_and_unexpected(tmp_path):
     err = error_of(write(tmp_path, "t,fx,Fy,fz,wx,wy,wz\n" + ROW + "\n"))
-    assert "missing column(s) 'fy'" in err.reason and "unexpected column(s) 'Fy'" in err.reason
+    assert "missing column(s) 'fy'" in err.reason and "other column(s) 'Fy'" in err.reason
 
 
 def test_duplicate_column(tmp_path):

@@ -8,7 +8,8 @@ screen facing the occupant; or ROLL,PITCH,YAW in degrees). See sp7_drake.motion.
 phyphox (``--format phyphox``): a CSV, or the zip (or its unpacked folder) of one export, with
 ``"Time (s)"`` and either ``"Linear Acceleration x (m/s^2)"`` ... (the "Acceleration without
 g" experiment: kinematic acceleration) or ``"Acceleration x (m/s^2)"`` ... ("Acceleration with
-g": specific force, +9.81 m/s^2 on z lying flat), and ``"Gyroscope x (rad/s)"`` ... in the
+g": specific force, +9.81 m/s^2 on z lying flat), and ``"Gyroscope x (rad/s)"`` ... (or
+``(deg/s)``, as its settings choose; another unit is refused, naming the column) in the
 same or another file of the export (an experiment that records both writes one CSV per
 sensor, each on its own time base: the gyroscope is interpolated onto the accelerometer's
 times over the span both cover). phyphox's iOS app converts Core Motion to these Android signs,
@@ -28,6 +29,7 @@ motionUserAcceleration. ``motionGravityX(G)`` ..., when present, checks the moun
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import pathlib
 import tempfile
@@ -49,7 +51,10 @@ MOUNT_TOLERANCE_DEG = 25.0
 PHYPHOX_TIME = "Time (s)"
 PHYPHOX_LINEAR = tuple(f"Linear Acceleration {a} (m/s^2)" for a in "xyz")
 PHYPHOX_WITH_G = tuple(f"Acceleration {a} (m/s^2)" for a in "xyz")
-PHYPHOX_GYRO = tuple(f"Gyroscope {a} (rad/s)" for a in "xyz")
+PHYPHOX_GYRO_UNITS = {"rad/s": 1.0, "deg/s": math.pi / 180.0}
+"""phyphox writes the gyroscope in the unit its settings chose: the header says which."""
+PHYPHOX_GYRO = {unit: tuple(f"Gyroscope {a} ({unit})" for a in "xyz")
+                for unit in PHYPHOX_GYRO_UNITS}
 
 SENSORLOG_MOTION_TIME = "motionTimestamp_sinceReboot(s)"
 SENSORLOG_USER_ACCEL = tuple(f"motionUserAcceleration{a}(G)" for a in "XYZ")
@@ -93,8 +98,15 @@ def _phyphox_columns(path: pathlib.Path, files: list[pathlib.Path]):
         for names, specific in ((PHYPHOX_LINEAR, False), (PHYPHOX_WITH_G, True)):
             if accel is None and set(names) <= header and PHYPHOX_TIME in header:
                 accel = (file, names, specific)
-        if gyro is None and set(PHYPHOX_GYRO) <= header and PHYPHOX_TIME in header:
-            gyro = file
+        for unit, gyro_names in PHYPHOX_GYRO.items():
+            if gyro is None and set(gyro_names) <= header and PHYPHOX_TIME in header:
+                gyro = (file, gyro_names, PHYPHOX_GYRO_UNITS[unit])
+        other = sorted(c for c in header if c.startswith("Gyroscope ") and
+                       not any(c in names for names in PHYPHOX_GYRO.values()))
+        if gyro is None and other:
+            raise MotionInputError(file, 1, f"gyroscope columns in a unit this reader does not "
+                                   f"know: {', '.join(map(repr, other))} (it reads "
+                                   f"{' or '.join(PHYPHOX_GYRO_UNITS)})")
     if accel is None:
         raise MotionInputError(path, None, "no phyphox accelerometer data: expected the "
                                f"columns {PHYPHOX_TIME!r} and {PHYPHOX_LINEAR[0]!r} ... "
@@ -119,7 +131,8 @@ def read_phyphox(path: str | os.PathLike, options: ReadOptions) -> Recording:
 
 def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
                         options: ReadOptions) -> Recording:
-    (accel_file, names, specific), gyro_file = _phyphox_columns(path, files)
+    (accel_file, names, specific), gyro = _phyphox_columns(path, files)
+    gyro_file, gyro_names, gyro_scale = gyro if gyro is not None else (None, (), 1.0)
     acc = read_columns(accel_file, [PHYPHOX_TIME, *names])
     t, lines = acc.numbers[PHYPHOX_TIME], acc.lines
     check_increasing(accel_file, t, lines)
@@ -129,10 +142,10 @@ def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
         rates = np.zeros_like(accel)
         notes.append("no gyroscope in the export: angular velocity taken as zero")
     elif gyro_file == accel_file:
-        gyr = read_columns(gyro_file, list(PHYPHOX_GYRO))
-        rates = np.column_stack([gyr.numbers[c] for c in PHYPHOX_GYRO])
+        gyr = read_columns(gyro_file, list(gyro_names))
+        rates = gyro_scale * np.column_stack([gyr.numbers[c] for c in gyro_names])
     else:
-        gyr = read_columns(gyro_file, [PHYPHOX_TIME, *PHYPHOX_GYRO])
+        gyr = read_columns(gyro_file, [PHYPHOX_TIME, *gyro_names])
         tg = gyr.numbers[PHYPHOX_TIME]
         check_increasing(gyro_file, tg, gyr.lines)
         inside = (t >= tg[0]) & (t <= tg[-1])
@@ -140,7 +153,8 @@ def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
             raise MotionInputError(gyro_file, None, "the gyroscope and accelerometer files "
                                    "do not cover a common time span")
         t, accel, lines = t[inside], accel[inside], lines[inside]
-        rates = np.column_stack([np.interp(t, tg, gyr.numbers[c]) for c in PHYPHOX_GYRO])
+        rates = gyro_scale * np.column_stack([np.interp(t, tg, gyr.numbers[c])
+                                              for c in gyro_names])
         notes.append(f"gyroscope ({gyro_file.name}) interpolated onto the accelerometer's "
                      f"times ({accel_file.name})")
     mounted = _phone_mount(options)

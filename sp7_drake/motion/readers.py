@@ -81,11 +81,13 @@ def read_native_recording(path: str | os.PathLike) -> Recording:
     names = {cell.strip() for cell in header}
     kinematic = bool(names & {"ax", "ay", "az"}) and not names & {"fx", "fy", "fz"}
     columns = NATIVE_KINEMATIC_COLUMNS if kinematic else NATIVE_COLUMNS
-    table = read_table(path, columns, time_column="t")
+    table = read_table(path, columns, time_column="t", ignore_other=True)
     check_bounds(path, table.lines, table.data[:, 1:4], table.data[:, 4:7], None)
+    notes = (f"column(s) {', '.join(map(repr, table.ignored))} not read (the native format "
+             f"reads {','.join(columns)})",) if table.ignored else ()
     return Recording(t=table.data[:, 0], acceleration=table.data[:, 1:4],
                      specific_force=not kinematic, rates=table.data[:, 4:7],
-                     source=os.fspath(path))
+                     source=os.fspath(path), notes=notes)
 
 
 def read_native_csv(path: str | os.PathLike) -> RawMotion:
