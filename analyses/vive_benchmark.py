@@ -1,7 +1,7 @@
 """The thesis's Vive experiments (chapter 4) re-run on the calibrated device model, side by
 side with the thesis's tables.
 
-Run: .venv/bin/python analyses/vive_benchmark.py --out DIR [--seed N]
+Run: .venv/bin/python analyses/vive_benchmark.py --out DIR [--seed N] [--device D ...]
 Writes (all or nothing):
   DIR/comparison.csv   table,device,dof,velocity_mm_s,metric,thesis,model,relative_difference
                        (tables 4.3, 4.5, 4.9, sweep = 4.11-4.13, upper_bound); mm, deg, mm/s
@@ -25,7 +25,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from sp7_drake.outputs import staged_output  # noqa: E402
+from sp7_drake.outputs import OutputError, check_output_folder, staged_output  # noqa: E402
 from sp7_drake.tracking.benchmark import (  # noqa: E402
     BENCHMARK_SEED, COLUMNS, run_benchmark, target_checks)
 from sp7_drake.tracking.evaluate import thesis_facts  # noqa: E402
@@ -33,27 +33,30 @@ from sp7_drake.tracking.limits import DEVICES, dynamic_limits  # noqa: E402
 from sp7_drake.tracking.plots import cdf_figure  # noqa: E402
 
 MM, DEG = 1e3, math.degrees(1.0)
+OWNER = "vive-benchmark"
+"""The owner name of the output folder (sp7_drake.outputs)."""
 
 
 def _figures(run) -> dict[str, plt.Figure]:
     figs = {}
+    devices = list(run.astm)  # the devices run, in their order
     for number, (test, dof, scale, unit, name) in {
             "4_9": ("4.3", "position", MM, "mm", "Precision: deviation from mean"),
             "4_10": ("4.3", "orientation", DEG, "deg", "Precision: deviation from mean"),
             "4_11": ("4.5", "position", MM, "mm", "Accuracy: position error"),
             "4_12": ("4.5", "orientation", DEG, "deg", "Accuracy: orientation error")}.items():
         figs[f"fig_{number}.png"] = cdf_figure(
-            {d: getattr(run.static[(test, d)], dof) * scale for d in DEVICES},
+            {d: getattr(run.static[(test, d)], dof) * scale for d in devices},
             f"{dof} [{unit}]", f"{name} (model, Table {test}'s experiment)")
     figs["fig_4_16.png"] = cdf_figure(
-        {d: run.astm[d].result.position * MM for d in DEVICES}, "position error [mm]",
+        {d: run.astm[d].result.position * MM for d in devices}, "position error [mm]",
         "ASTM dynamic test at 1.5 m/s: position error (model)",
         x_max=dynamic_limits("hmd").delta_max_position_m * MM)
     figs["fig_4_17.png"] = cdf_figure(
-        {d: run.astm[d].result.orientation * DEG for d in DEVICES}, "orientation error [deg]",
+        {d: run.astm[d].result.orientation * DEG for d in devices}, "orientation error [deg]",
         "ASTM dynamic test at 1.5 m/s: orientation error (model)", x_max=3.0)
     panel = iter("abcdef")
-    for device in DEVICES:
+    for device in devices:
         bound = run.upper_bound[device]
         below = [v for v in run.sweep[device]
                  if bound is not None and v.result.average_speed_m_s
@@ -75,13 +78,21 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=pathlib.Path, required=True)
     parser.add_argument("--seed", type=int, default=BENCHMARK_SEED)
+    parser.add_argument("--device", choices=DEVICES, action="append",
+                        help="a device to run (repeatable; default: all three)")
     args = parser.parse_args(argv)
+    try:  # never replace a folder another run wrote
+        check_output_folder(args.out, OWNER)
+    except OutputError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     facts = thesis_facts()
     start = time.perf_counter()
-    run = run_benchmark(facts, seed=args.seed, progress=lambda m: print(
+    devices = tuple(args.device) if args.device else DEVICES
+    run = run_benchmark(facts, seed=args.seed, devices=devices, progress=lambda m: print(
         f"[{time.perf_counter() - start:5.1f} s] {m}", flush=True))
     checks = target_checks(run.rows)
-    with staged_output(args.out) as stage:
+    with staged_output(args.out, OWNER) as stage:
         with open(stage / "comparison.csv", "w") as f:
             f.write(",".join(COLUMNS) + "\n")
             for r in run.rows:
@@ -98,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"  missed: table {c['table']} {c['device']} {c['dof']} "
                   f"v={c['velocity_mm_s']:g} {c['metric']}: thesis {c['thesis']:.4g}, "
                   f"model {c['model']:.4g} ({c['rule']})")
-    for device in DEVICES:
+    for device in devices:
         b = run.upper_bound[device]
         print(f"upper bound {device}: {1e3 * b.result.average_speed_m_s:.1f} mm/s"
               if b else f"upper bound {device}: no sweep speed is reliable")

@@ -1,7 +1,7 @@
 """Real-time factor of the whole twin against the plant alone, per loop model and plant step,
 on the braking scenario (8 s).
 
-Run: .venv/bin/python benchmarks/bench_twin.py [--repeats 2]
+Run: .venv/bin/python benchmarks/bench_twin.py [--repeats 2] [--seconds 8]
 
 The twin: simulate_twin with the pipeline's defaults (load_pipeline_parts(): the commanded
 MCA, geometry, drives and the Vive sensors), only the plant step and loop model varied.
@@ -80,65 +80,71 @@ def _plant_alone(parts, options: PlantOptions, torques=None):
     return simulator, plant, plant_context
 
 
-def plant_alone_rtf(parts, options: PlantOptions, torques=None) -> tuple[float, np.ndarray]:
-    """(real-time factor over DURATION_S, final task pose (6) [m, rad]) of the plant alone."""
+def plant_alone_rtf(parts, options: PlantOptions, torques=None,
+                    duration_s: float = DURATION_S) -> tuple[float, np.ndarray]:
+    """(real-time factor over duration_s, final task pose (6) [m, rad]) of the plant alone."""
     simulator, plant, plant_context = _plant_alone(parts, options, torques)
     start = time.perf_counter()
-    simulator.AdvanceTo(DURATION_S)
-    rtf = DURATION_S / (time.perf_counter() - start)
+    simulator.AdvanceTo(duration_s)
+    rtf = duration_s / (time.perf_counter() - start)
     state = plant.GetPositionsAndVelocities(plant_context)
     return rtf, task_poses_from_states(plant, state[None, :])[0]
 
 
-def twin_torques(parts, motion: np.ndarray, options: PlantOptions):
+def twin_torques(parts, motion: np.ndarray, options: PlantOptions,
+                 duration_s: float = DURATION_S):
     """The torques the twin's plant received at each of its steps, as (times, values (7, K)),
-    and the run (its last platform pose is at DURATION_S): replayed to the plant alone, they make the same
+    and the run (its last platform pose is at duration_s): replayed to the plant alone, they make the same
     motion (logged at the plant's period, before the updates at that time)."""
     run = simulate_twin(motion, parts.commanded_mca, parts.geometry, parts.actuators, options,
-                        duration_s=DURATION_S, sensors=parts.sensors,
+                        duration_s=duration_s, sensors=parts.sensors,
                         log_rate_hz=1.0 / options.time_step_s)
     return (run.t, run.actuation.T), run
 
 
-def twin_rtf(parts, motion: np.ndarray, options: PlantOptions) -> float:
-    """Real-time factor of simulate_twin with the pipeline's parts over DURATION_S."""
+def twin_rtf(parts, motion: np.ndarray, options: PlantOptions,
+             duration_s: float = DURATION_S) -> float:
+    """Real-time factor of simulate_twin with the pipeline's parts over duration_s."""
     return simulate_twin(motion, parts.commanded_mca, parts.geometry, parts.actuators, options,
-                         duration_s=DURATION_S, sensors=parts.sensors).realtime_factor
+                         duration_s=duration_s, sensors=parts.sensors).realtime_factor
 
 
-def measure(repeats: int) -> list[dict]:
+def measure(repeats: int, duration_s: float = DURATION_S) -> list[dict]:
     """Per loop model and plant step: the best real-time factors of the plant at rest, the
     plant replaying the twin's torques and the twin, and how far the replay's final state is
     from the twin's."""
     parts = load_pipeline_parts()
     motion = make_scenario(SCENARIO, parts.commanded_mca.sample_rate_hz).values
-    twin_rtf(parts, motion, PlantOptions(TIME_STEPS_S[-1], LOOP_MODELS[-1]))  # warm up
+    twin_rtf(parts, motion, PlantOptions(TIME_STEPS_S[-1], LOOP_MODELS[-1]), duration_s)  # warm up
     rows = []
     for loop_model in LOOP_MODELS:
         for step in TIME_STEPS_S:
             options = PlantOptions(time_step_s=step, loop_model=loop_model)
-            torques, run = twin_torques(parts, motion, options)
+            torques, run = twin_torques(parts, motion, options, duration_s)
             rest, replay, twin = [], [], []
             for _ in range(repeats):
-                rest.append(plant_alone_rtf(parts, options)[0])
-                rtf, final = plant_alone_rtf(parts, options, torques)
+                rest.append(plant_alone_rtf(parts, options, None, duration_s)[0])
+                rtf, final = plant_alone_rtf(parts, options, torques, duration_s)
                 replay.append(rtf)
-                twin.append(twin_rtf(parts, motion, options))
+                twin.append(twin_rtf(parts, motion, options, duration_s))
             replay_error = float(np.abs(final - run.platform_pose[-1]).max())
             rows.append(dict(loop_model=loop_model, step=step, rest=max(rest),
                              replay=max(replay), twin=max(twin), replay_error=replay_error))
     return rows
 
 
-def main() -> None:
+def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=2)
-    args = parser.parse_args()
+    parser.add_argument("--seconds", type=float, default=DURATION_S,
+                        help=f"simulated time of each run [s] (default {DURATION_S:g}: the whole "
+                             "scenario)")
+    args = parser.parse_args(argv)
     print(f"machine {platform.node()}, {os.cpu_count()} cores; {SCENARIO} "
-          f"({DURATION_S:g} s), real-time factors best of {args.repeats}")
+          f"({args.seconds:g} s), real-time factors best of {args.repeats}")
     print(f"{'loop model':<15}{'step [ms]':>10}{'plant at rest':>15}{'plant replay':>14}"
           f"{'twin':>8}{'twin/rest':>11}{'twin/replay':>13}{'replay off by':>15}")
-    for row in measure(args.repeats):
+    for row in measure(args.repeats, args.seconds):
         print(f"{row['loop_model']:<15}{row['step'] * 1e3:>10g}{row['rest']:>14.2f}x"
               f"{row['replay']:>13.2f}x{row['twin']:>7.2f}x{row['twin'] / row['rest']:>11.2f}"
               f"{row['twin'] / row['replay']:>13.2f}{row['replay_error']:>15.1e}")

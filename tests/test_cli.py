@@ -484,3 +484,32 @@ def test_a_file_out_refuses_its_own_input_and_an_existing_file_without_force(tmp
     assert joints.read_text().startswith("t,crank_0")
     forced_onto_input = sp7("ik", poses, "--out", poses, "--force")
     assert forced_onto_input.returncode == 2 and poses.read_text() == before
+
+
+def test_every_option_of_every_command_says_what_it_is():
+    import argparse
+
+    from sp7_drake.cli.main import build_parser
+    from sp7_drake.cli.motion_input import FORMAT_HELP
+
+    parser = build_parser()
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    silent, dangling = [], []
+    for name, command in commands.choices.items():
+        for action in command._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            label = f"sp7 {name} {'/'.join(action.option_strings) or action.dest}"
+            if not action.help:
+                silent.append(label)
+            elif "see below" in action.help and FORMAT_HELP not in (command.epilog or ""):
+                dangling.append(label)
+    assert silent == [] and dangling == []
+
+
+def test_mca_takes_its_motion_file_as_input_too(tmp_path):
+    result = sp7("mca", "--input", REPO / "tests" / "data" / "xplane_test3_sp7.csv",
+                 "--format", "xplane-sp7", "--end", "72", "--out", tmp_path / "run")
+    assert result.returncode == 0, result.stderr
+    both = sp7("mca", "a.csv", "--input", "b.csv", "--out", tmp_path / "other")
+    assert both.returncode == 2 and not (tmp_path / "other").exists()

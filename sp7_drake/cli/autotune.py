@@ -64,7 +64,8 @@ def add_parser(subparsers) -> None:
     add_cueing_options(p)
     add_perception_option(p)
     add_motion_options(p)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for best_abstract.yaml, the best parameter file, history.csv, the figures and report.json")
     add_force_option(p)
 
 

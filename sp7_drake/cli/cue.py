@@ -73,7 +73,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help="stop after S seconds (default: until QUIT, Ctrl-C or SIGTERM)")
     add_cueing_options(p)
     add_perception_option(p)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for the cueing manager's logs and summary.json (written when it stops)")
     p.add_argument("--force", action="store_true",
                    help="replace the contents of a non-empty --out that another command wrote")
     return p

@@ -41,7 +41,8 @@ def add_parser(subparsers) -> None:
     from sp7_drake.cli.mca import add_force_option, add_perception_option
     add_perception_option(p)
     add_motion_options(p)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for the design's table, parameter files and figures")
     add_force_option(p)
 
 

@@ -24,7 +24,8 @@ def add_parser(subparsers) -> None:
                    "A row that cannot be solved is an error naming its line "
                    "(exit 2, nothing written).",
             formatter_class=argparse.RawDescriptionHelpFormatter)
-        p.add_argument("input", type=pathlib.Path, metavar="INPUT.csv")
+        p.add_argument("input", type=pathlib.Path, metavar="INPUT.csv",
+                       help=f"the CSV to read: {columns_in}")
         p.add_argument("--out", type=pathlib.Path, required=True, metavar="OUTPUT.csv",
                        help="the CSV to write (not the input; an existing file only with "
                             "--force)")

@@ -41,6 +41,8 @@ def add_parser(subparsers) -> None:
     source = mca.add_mutually_exclusive_group(required=True)
     source.add_argument("input", nargs="?", type=pathlib.Path, metavar="INPUT",
                         help="vehicle motion file (a CSV, or any --format below)")
+    source.add_argument("--input", dest="input_file", type=pathlib.Path, metavar="INPUT",
+                        help="a motion file (the same as giving it as an argument)")
     source.add_argument("--scenario", metavar="NAME", help="a built-in scenario instead of a file")
     mca.add_argument("--params", type=pathlib.Path, metavar="FILE",
                      help="MCA parameter YAML (fields missing from it keep the defaults of "
@@ -183,6 +185,8 @@ def run(args) -> int:
     from sp7_drake.mca.params import ClassicalMcaParams
     from sp7_drake.motion.scenarios import make_scenario
 
+    if args.input_file is not None:
+        args.input = args.input_file
     check_motion_arguments(args, has_file=args.input is not None)
     check_scenario(args.scenario)
     check_output_folder(args.out, "mca", args.force)

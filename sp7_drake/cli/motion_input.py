@@ -44,8 +44,9 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
     """The options that say how to read a motion file and what of it to run."""
     parser.add_argument("--format", choices=FORMATS, help="format of the motion file "
                         "(default: native, or csv with --columns)")
+    where = "see below" if FORMAT_HELP in (parser.epilog or "") else "see `sp7 mca --help`"
     parser.add_argument("--columns", metavar="MAP", help="column mapping QUANTITY=COLUMN,... "
-                        "or a mapping YAML (see below)")
+                        f"or a mapping YAML ({where})")
     parser.add_argument("--units", metavar="UNITS", help="units of the mapped columns, e.g. "
                         "time=ms,acceleration=g,rate=deg/s,angle=deg")
     parser.add_argument("--frame", choices=("flu", "frd"), help="axes of the mapped columns "

@@ -33,7 +33,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--head", type=float, metavar="M", default=0.75,
                    help="the head above the seat [m] (default 0.75)")
     add_cueing_options(p)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for omct.csv, omct.png, sinacori.csv and sinacori.png")
     add_force_option(p)
 
 

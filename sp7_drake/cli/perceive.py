@@ -20,10 +20,12 @@ def add_parser(subparsers) -> None:
                     "the folder has it; else the MCA reference, reference.csv).",
         epilog="writes perception.json (the summary's perception block), perception.csv, "
                "perception.png into --out", formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("run", type=pathlib.Path, metavar="RUN_DIR")
+    p.add_argument("run", type=pathlib.Path, metavar="RUN_DIR",
+                   help="the output folder of `sp7 mca` or `sp7 simulate`")
     add_perception_option(p)
     add_geometry_option(p)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for perception.json, perception.csv and perception.png")
     add_force_option(p)
 
 

@@ -79,7 +79,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help=f"run at real-time priority (SCHED_FIFO {REALTIME_PRIORITY}; needs root "
                         "or CAP_SYS_NICE), as a controller does: the plant's steps then do "
                         "not wait behind other processes")
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for platform.csv, joints.csv, targets.csv, events.csv and summary.json (written when the server stops)")
     p.add_argument("--force", action="store_true",
                    help="replace the contents of a non-empty --out that another command wrote")
     return p

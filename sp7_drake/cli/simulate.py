@@ -55,6 +55,9 @@ def _add_simulate_parser(subparsers) -> argparse.ArgumentParser:
     source.add_argument("--scenario", metavar="NAME", help="a built-in scenario")
     source.add_argument("--input", type=pathlib.Path, metavar="INPUT",
                         help="a motion file (the same as giving it as an argument)")
+    p.add_argument("--params", type=pathlib.Path, metavar="FILE",
+                   help="MCA parameter YAML in place of the pipeline's mca_params (fields "
+                        "missing from it keep the defaults of params/classical_mca.yaml)")
     add_motion_options(p)
     p.add_argument("--duration", type=float, metavar="S",
                    help="simulated time [s] (default: the whole input and its tail)")
@@ -72,7 +75,8 @@ def _add_simulate_parser(subparsers) -> argparse.ArgumentParser:
                         "OUT_tuning beside --out)")
     add_perception_option(p)
     add_cueing_options(p, default=None)
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for the run's CSVs, summary.json and figures (listed below)")
     add_force_option(p)
     return p
 
@@ -179,6 +183,12 @@ def run(args) -> int:
         raise ArgumentError(f"--duration must be a positive number of seconds, got "
                             f"{args.duration}")
     parts = _with_cueing(load_pipeline_parts(pipeline_path), args)
+    if args.params is not None:
+        from sp7_drake.mca.loading import load_mca_params
+
+        parts = dataclasses.replace(parts, mca=load_mca_params(args.params),
+                                    config=dataclasses.replace(
+                                        parts.config, mca_params=str(args.params.resolve())))
     perception = load_perception(args)
     cueing = parts.cueing(perception)
     config, mca = parts.config, parts.mca

@@ -42,8 +42,10 @@ def add_parser(subparsers) -> None:
                     "plant options and sensor seeds; gather every case's summary figures, "
                     "the cueing judge's included, into one table.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("sweep", type=pathlib.Path, metavar="SWEEP.yaml")
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("sweep", type=pathlib.Path, metavar="SWEEP.yaml",
+                   help="the sweep: the parameters varied, their values or ranges, the motions")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for the cases' table, their summaries and the figures")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this dask.distributed scheduler (default: a local pool)")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1, metavar="W",

@@ -31,8 +31,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "(static: AET and MPET; dynamic: AET, loss of tracking, reliability): on "
                     "real measurements (--measured) or on the calibrated device model.",
         epilog=_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--device", required=True, choices=DEVICES)
-    p.add_argument("--reference", required=True, type=pathlib.Path, metavar="GROUND_TRUTH.csv")
+    p.add_argument("--device", required=True, choices=DEVICES,
+                   help="the Vive device the trajectory is judged for (its limits)")
+    p.add_argument("--reference", required=True, type=pathlib.Path, metavar="GROUND_TRUTH.csv",
+                   help="the ground-truth trajectory (t, position, orientation)")
     p.add_argument("--measured", type=pathlib.Path, metavar="MEASURED.csv",
                    help="the device's measurements (interpolated ground truth at its times); "
                         "without it, the calibrated model simulates the device")
@@ -49,7 +51,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                             "the thesis's Table 4.5 limits (static) or Table 4.8 (dynamic))")
     p.add_argument("--reference-sample", type=int, default=0, metavar="K",
                    help="index of the pose the relative errors (eq. 4.10) refer to (0)")
-    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR")
+    p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
+                   help="folder for the evaluation's tables and figures")
     add_force_option(p)
     return p
 
