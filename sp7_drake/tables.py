@@ -351,6 +351,32 @@ def _numeric_column(path, name: str, cells: list[str], lines: np.ndarray,
     return values
 
 
+def repeated_rows(path, t: np.ndarray, values: np.ndarray, lines: np.ndarray,
+                  what: str = "time") -> tuple[np.ndarray, str | None]:
+    """The one policy of every motion reader for time stamps that do not increase:
+    (keep mask (K,), note or None). A row that repeats the previous row's stamp and values
+    (loggers that write a tick twice) is dropped and counted in the note; a repeated stamp
+    with other values, or a stamp that goes back, is refused at its line. values (K, C):
+    the row's numbers other than the time."""
+    t = np.asarray(t, dtype=float)
+    values = np.asarray(values, dtype=float).reshape(len(t), -1)
+    repeats = np.flatnonzero(np.diff(t) == 0.0) + 1
+    if repeats.size:
+        differs = np.any(values[repeats] != values[repeats - 1], axis=1)
+        if differs.any():
+            k = int(repeats[np.argmax(differs)])
+            raise MotionInputError(path, int(lines[k]), (
+                f"{what} {_fmt(t[k])} s again, with other values than line "
+                f"{int(lines[k - 1])}: which row holds? (rows that repeat a stamp and its "
+                "values are dropped)"))
+    keep = np.ones(len(t), dtype=bool)
+    keep[repeats] = False
+    check_increasing(path, t[keep], np.asarray(lines)[keep], what)
+    note = (f"{repeats.size} row(s) repeating the previous row's {what} and values dropped"
+            if repeats.size else None)
+    return keep, note
+
+
 def check_increasing(path, t: np.ndarray, lines: np.ndarray, what: str = "time") -> None:
     """Raise MotionInputError at the first row whose t does not exceed the previous one."""
     bad = np.flatnonzero(np.diff(t) <= 0)

@@ -199,14 +199,39 @@ def test_the_first_problem_in_file_order_is_reported(tmp_path):
 
 
 @pytest.mark.parametrize(("times", "line", "reason"), [
-    ([0.0, 1.1, 3.2, 3.2, 4.0], 5, "time does not increase (3.2 s after 3.2 s)"),
     ([0.0, 1.0, 2.0, 1.5, 4.0], 5, "time does not increase (1.5 s after 2.0 s)"),
     ([5.0, 4.0], 3, "time does not increase (4.0 s after 5.0 s)"),
+    ([0.0, 1.0, 1.0, 1.0, 0.5], 6, "time does not increase (0.5 s after 1.0 s)"),
 ])
-def test_time_that_does_not_strictly_increase(tmp_path, times, line, reason):
+def test_time_that_goes_back_is_refused_at_its_line(tmp_path, times, line, reason):
     rows = [f"{t},0,0,0,0,0,0" for t in times]
     err = error_of(write(tmp_path, "\n".join([HEADER, *rows]) + "\n"))
     assert (err.line, err.reason) == (line, reason)
+
+
+@pytest.mark.parametrize("reader, header, fmt", [
+    ("native", HEADER, "{t},0.1,0.2,9.8,0,0,{w}"),
+    ("xplane-sp7", "t_s,ax,ay,az,vroll,vpitch,vyaw", "{t},0,0,0,0,0,{w}"),
+    ("csv", "time,ax,ay,az,gx,gy,gz", "{t},0,0,1,0,0,{w}"),
+])
+def test_every_reader_drops_a_repeated_row_and_refuses_a_repeated_stamp_with_other_values(
+        tmp_path, reader, header, fmt):
+    """One policy: loggers write a tick twice (FlightGear's logger often does)."""
+    from sp7_drake.motion.options import ReadOptions, parse_columns, parse_units
+
+    options = ReadOptions(columns=parse_columns("t=time,fx=ax,fy=ay,fz=az,wx=gx,wy=gy,wz=gz"),
+                          units=parse_units("acceleration=g")) if reader == "csv" else None
+    twice = [fmt.format(t=t, w=w) for t, w in ((0.0, 0), (0.1, 1), (0.1, 1), (0.2, 2), (0.3, 3))]
+    path = write(tmp_path, "\n".join([header, *twice]) + "\n")
+    rec = read_recording(path, reader, options) if options else read_recording(path, reader)
+    assert len(rec.t) == 4 and list(np.diff(rec.t) > 0) == [True] * 3
+    assert any("1 row(s) repeating the previous row's time and values dropped" in n
+               for n in rec.notes)
+    other = [fmt.format(t=t, w=w) for t, w in ((0.0, 0), (0.1, 1), (0.1, 2), (0.2, 2))]
+    path = write(tmp_path, "\n".join([header, *other]) + "\n")
+    with pytest.raises(MotionInputError) as caught:
+        read_recording(path, reader, options) if options else read_recording(path, reader)
+    assert caught.value.line == 4 and "again, with other values than line 3" in caught.value.reason
 
 
 def test_xplane_reader_reports_bad_input_the_same_way(tmp_path):

@@ -41,7 +41,7 @@ import numpy as np
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.options import ReadOptions, mount_rotation
 from sp7_drake.motion.recording import Recording, vehicle_recording
-from sp7_drake.tables import check_increasing, header_cells, read_columns
+from sp7_drake.tables import header_cells, read_columns, repeated_rows
 from sp7_drake.units import STANDARD_GRAVITY
 
 PHONE_DEFAULT_MOUNT = "flat"
@@ -83,7 +83,7 @@ def _export_files(path: pathlib.Path, folder: pathlib.Path) -> list[pathlib.Path
                     target = folder / pathlib.Path(name).name
                     target.write_bytes(z.read(name))
         except (zipfile.BadZipFile, zlib.error, RuntimeError, NotImplementedError, EOFError,
-                OSError) as e:
+                OSError, ValueError) as e:  # ValueError: e.g. a member name not UTF-8
             raise MotionInputError(path, None, f"cannot unpack the zip: {e}") from None
         return sorted(folder / pathlib.Path(n).name for n in names)
     if not path.exists():
@@ -135,9 +135,12 @@ def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
     gyro_file, gyro_names, gyro_scale = gyro if gyro is not None else (None, (), 1.0)
     acc = read_columns(accel_file, [PHYPHOX_TIME, *names])
     t, lines = acc.numbers[PHYPHOX_TIME], acc.lines
-    check_increasing(accel_file, t, lines)
     accel = np.column_stack([acc.numbers[c] for c in names])
     notes = []
+    keep, note = repeated_rows(accel_file, t, accel, lines)
+    if note is not None:
+        t, lines, accel = t[keep], lines[keep], accel[keep]
+        notes.append(f"{accel_file.name}: {note}")
     if gyro_file is None:
         rates = np.zeros_like(accel)
         notes.append("no gyroscope in the export: angular velocity taken as zero")
@@ -147,14 +150,18 @@ def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
     else:
         gyr = read_columns(gyro_file, [PHYPHOX_TIME, *gyro_names])
         tg = gyr.numbers[PHYPHOX_TIME]
-        check_increasing(gyro_file, tg, gyr.lines)
+        gyro_values = np.column_stack([gyr.numbers[c] for c in gyro_names])
+        keep, note = repeated_rows(gyro_file, tg, gyro_values, gyr.lines)
+        if note is not None:
+            notes.append(f"{gyro_file.name}: {note}")
+        tg, gyro_values = tg[keep], gyro_values[keep]
         inside = (t >= tg[0]) & (t <= tg[-1])
         if inside.sum() < 2:
             raise MotionInputError(gyro_file, None, "the gyroscope and accelerometer files "
                                    "do not cover a common time span")
         t, accel, lines = t[inside], accel[inside], lines[inside]
-        rates = gyro_scale * np.column_stack([np.interp(t, tg, gyr.numbers[c])
-                                              for c in gyro_names])
+        rates = gyro_scale * np.column_stack([np.interp(t, tg, gyro_values[:, j])
+                                              for j in range(3)])
         notes.append(f"gyroscope ({gyro_file.name}) interpolated onto the accelerometer's "
                      f"times ({accel_file.name})")
     mounted = _phone_mount(options)
@@ -204,9 +211,7 @@ def read_sensorlog(path: str | os.PathLike, options: ReadOptions) -> Recording:
     table = read_columns(path, [time, *accel_names, *rate_names, *gravity])
     n = table.numbers
     t = n[time]
-    keep = np.concatenate([[True], np.diff(t) != 0.0])  # Core Motion repeats a sample
-    notes = [] if keep.all() else [f"{int((~keep).sum())} rows repeating the previous "
-                                   "time stamp dropped"]
+    notes = []  # Core Motion repeats a sample: vehicle_recording drops it (repeated_rows)
     # Core Motion: raw = -f/g, userAcceleration = -a/g (see the module docstring).
     accel = -STANDARD_GRAVITY * np.column_stack([n[c] for c in accel_names])
     rates = np.column_stack([n[c] for c in rate_names])
@@ -216,6 +221,6 @@ def read_sensorlog(path: str | os.PathLike, options: ReadOptions) -> Recording:
         notes += mount_check(up, mounted.mount, "gravity reported by Core Motion")
     elif not fused:
         notes += mount_check(np.mean(accel, axis=0), mounted.mount, "specific force")
-    return vehicle_recording(path, t[keep], table.lines[keep], accel[keep], not fused,
-                             rates[keep], None, mounted, tuple(notes))
+    return vehicle_recording(path, t, table.lines, accel, not fused, rates, None, mounted,
+                             tuple(notes))
 

@@ -51,6 +51,7 @@ Reading rules: ``sp7_drake.tables``.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Callable
 
@@ -58,7 +59,7 @@ import numpy as np
 
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.signal import KINEMATIC_COLUMNS, MOTION_COLUMNS, RawMotion
-from sp7_drake.tables import header_cells, read_table
+from sp7_drake.tables import header_cells, read_table, repeated_rows
 from sp7_drake.motion.flightgear import read_flightgear
 from sp7_drake.motion.mapped_csv import read_mapped_csv
 from sp7_drake.motion.options import ReadOptions
@@ -81,13 +82,21 @@ def read_native_recording(path: str | os.PathLike) -> Recording:
     names = {cell.strip() for cell in header}
     kinematic = bool(names & {"ax", "ay", "az"}) and not names & {"fx", "fy", "fz"}
     columns = NATIVE_KINEMATIC_COLUMNS if kinematic else NATIVE_COLUMNS
-    table = read_table(path, columns, time_column="t", ignore_other=True)
-    check_bounds(path, table.lines, table.data[:, 1:4], table.data[:, 4:7], None)
+    table = read_table(path, columns, ignore_other=True)
+    data, lines, repeat_note = _without_repeated_rows(path, table)
+    check_bounds(path, lines, data[:, 1:4], data[:, 4:7], None)
     notes = (f"column(s) {', '.join(map(repr, table.ignored))} not read (the native format "
              f"reads {','.join(columns)})",) if table.ignored else ()
-    return Recording(t=table.data[:, 0], acceleration=table.data[:, 1:4],
-                     specific_force=not kinematic, rates=table.data[:, 4:7],
-                     source=os.fspath(path), notes=notes)
+    return Recording(t=data[:, 0], acceleration=data[:, 1:4], specific_force=not kinematic,
+                     rates=data[:, 4:7], source=os.fspath(path),
+                     notes=notes + ((repeat_note,) if repeat_note else ()))
+
+
+def _without_repeated_rows(path, table):
+    """(data, lines, note or None) of a table whose first column is the time, with the rows
+    that repeat the previous one dropped (sp7_drake.tables.repeated_rows)."""
+    keep, note = repeated_rows(path, table.data[:, 0], table.data[:, 1:], table.lines)
+    return table.data[keep], table.lines[keep], note
 
 
 def read_native_csv(path: str | os.PathLike) -> RawMotion:
@@ -102,7 +111,9 @@ def read_xplane_sp7_csv(path: str | os.PathLike) -> RawMotion:
     Returns all rows, the first all-zero row included, on the file's own time
     base (X-Plane simulation time, s). Raises ``MotionInputError``.
     """
-    table = read_table(path, XPLANE_SP7_COLUMNS, time_column="t_s")
+    table = read_table(path, XPLANE_SP7_COLUMNS)
+    data, lines, repeat_note = _without_repeated_rows(path, table)
+    table = dataclasses.replace(table, data=data, lines=lines)
     t = table.data[:, 0]
     # The mapping integrates the rates and the accelerations over the whole file, so one
     # absurd value would spoil every row: refuse it where it is.
@@ -122,7 +133,8 @@ def read_xplane_sp7_csv(path: str | os.PathLike) -> RawMotion:
         raise MotionInputError(path, int(table.lines[bad[0]]),
                                "the values overflow when converted to SI units and the "
                                "vehicle frame")
-    return RawMotion(t=t, values=values, source=os.fspath(path))
+    return RawMotion(t=t, values=values, source=os.fspath(path),
+                     notes=(repeat_note,) if repeat_note else ())
 
 
 XPLANE_MAX_ACCEL = 1000.0
@@ -132,7 +144,7 @@ XPLANE_MAX_RATE_DEG_S = 36000.0
 
 def _recording_of(raw: RawMotion) -> Recording:
     return Recording(t=raw.t, acceleration=raw.values[:, :3], specific_force=True,
-                     rates=raw.values[:, 3:], source=raw.source)
+                     rates=raw.values[:, 3:], source=raw.source, notes=raw.notes)
 
 
 READERS: dict[str, Callable[[str | os.PathLike, ReadOptions], Recording]] = {

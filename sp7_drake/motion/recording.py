@@ -31,7 +31,7 @@ from sp7_drake.motion.attitude import integrate_body_rates
 from sp7_drake.motion.options import (OptionError, ReadOptions, frd_to_flu_angles,
                                       frd_to_flu_vectors, mount_rotation)
 from sp7_drake.motion.signal import RawMotion
-from sp7_drake.tables import check_increasing
+from sp7_drake.tables import repeated_rows
 from sp7_drake.units import STANDARD_GRAVITY
 
 MAX_ACCELERATION = 1000.0
@@ -155,9 +155,14 @@ def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
     every reader that is not native: inputs in the
     file's units already converted to SI, in the file's frame. Refuses (at its line) a time
     that does not increase and a value beyond any vehicle's motion."""
+    columns = [accel, rates] + ([attitude] if attitude is not None else [])
+    keep, note = repeated_rows(path, t, np.hstack(columns), lines)
+    if note is not None:
+        t, lines, accel, rates = t[keep], lines[keep], accel[keep], rates[keep]
+        attitude = attitude[keep] if attitude is not None else None
+        notes = (*notes, note)
     if len(t) < 2:
         raise MotionInputError(path, None, f"needs at least 2 samples, found {len(t)}")
-    check_increasing(path, t, lines)
     check_bounds(path, lines, accel, rates, attitude)
     euler = options.rates == "euler"
     if options.frame == "frd":

@@ -78,11 +78,13 @@ class RawMotion:
         values: (K, 6) columns ``MOTION_COLUMNS``: specific force [m/s^2] and angular
             velocity [rad/s] of the vehicle in the body frame V (x forward, y left, z up).
         source: file path or scenario name, for messages and plots.
+        notes: what the reader dropped or assumed, in words (shown to the user once).
     """
 
     t: np.ndarray
     values: np.ndarray
     source: str
+    notes: tuple[str, ...] = ()
 
     def __post_init__(self):
         t = _readonly("t", self.t, 1)
