@@ -7,14 +7,19 @@ STAMP := $(VENV)/.installed
 .PHONY: setup demo test bench clean
 
 $(STAMP): pyproject.toml requirements.lock
+	@echo "== setup 1/3: a virtual environment in $(VENV)"
 	$(PYTHON) -m venv $(VENV)
+	@echo "== setup 2/3: pip itself"
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -c requirements.lock -e '.[test]'
+	@echo "== setup 3/3: the pinned packages (requirements.lock; Drake is the largest, ~1-3 min)"
+	$(BIN)/pip install --progress-bar on -c requirements.lock -e '.[test]'
 	touch $(STAMP)
+	@echo "== setup done"
 
 setup: $(STAMP)
 
 demo: $(STAMP)
+	@echo "== demo: the twin on the tunnel_pitch scenario (the first run compiles its kernels, ~1-2 min)"
 	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo --html outputs/demo/replay.html
 
 test: $(STAMP)
