@@ -513,3 +513,18 @@ def test_mca_takes_its_motion_file_as_input_too(tmp_path):
     assert result.returncode == 0, result.stderr
     both = sp7("mca", "a.csv", "--input", "b.csv", "--out", tmp_path / "other")
     assert both.returncode == 2 and not (tmp_path / "other").exists()
+
+
+def test_mca_and_simulate_keep_the_input_files_own_time(tmp_path):
+    """One time convention: after --start both write the file's time stamps."""
+    recording = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+    first = {}
+    for command in ("mca", "simulate"):
+        out = tmp_path / command
+        result = sp7(command, recording, "--format", "xplane-sp7", "--start", "70", "--end",
+                     "72", "--out", out)
+        assert result.returncode == 0, result.stderr
+        t = np.loadtxt(out / "reference.csv", delimiter=",", skiprows=1, usecols=0)
+        first[command] = (t[0], t[-1])
+    assert 70.0 <= first["mca"][0] < 70.02 and 70.0 <= first["simulate"][0] < 70.02
+    assert abs(first["mca"][1] - first["simulate"][1]) < 0.02

@@ -58,8 +58,9 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--protocol", type=pathlib.Path, metavar="FILE.xml",
                         help="FlightGear protocol XML of a flightgear log")
     parser.add_argument("--start", type=float, metavar="S", help="start of the excerpt to run "
-                        "[s, the file's time]")
-    parser.add_argument("--end", type=float, metavar="S", help="end of the excerpt [s]")
+                        "[s, the file's time; the outputs keep that time]")
+    parser.add_argument("--end", type=float, metavar="S", help="end of the excerpt [s, the "
+                        "file's time]")
     parser.add_argument("--max-gap", type=float, metavar="S", help="report time steps longer "
                         "than S seconds as gaps (default: 3 times the file's median step)")
     parser.add_argument("--tail", type=float, default=None, metavar="S",

@@ -235,6 +235,9 @@ def run(args) -> int:
                          progress=progress_bar(sys.stderr),
                          realtime_rate=1.0 if args.meshcat else 0.0, on_sample=tuner,
                          cueing=cueing)
+    # One time convention for every command: the outputs keep the input's own time (a file's
+    # stamps, --start included; a scenario's from 0), as `sp7 mca` does.
+    run_ = dataclasses.replace(run_, t=run_.t + float(motion.t[0]))
     live = {"live_tuning": tuner.summary()} if tuner is not None else {}
     live["cueing"] = config.cueing
     if run_.mpc is not None:
