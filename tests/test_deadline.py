@@ -48,3 +48,13 @@ def test_one_late_burst_makes_a_late_second_but_the_run_kept_time():
     assert len(warnings) == 1
     summary = monitor.summary()
     assert summary["late_seconds"] == 1 and summary["kept_time"]
+
+
+def test_a_run_late_only_at_its_end_says_so_when_it_finishes():
+    warnings = []
+    monitor = DeadlineMonitor(warnings.append)
+    serve(monitor, 3.0)
+    serve(monitor, 0.5, late_every=1, start=3.0)
+    assert warnings == []            # the late second is still under way
+    monitor.finish(3.5)
+    assert len(warnings) == 1 and monitor.summary()["late_seconds"] == 1

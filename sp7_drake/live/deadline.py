@@ -81,6 +81,13 @@ class DeadlineMonitor:
                 self._unreported = 0
                 self._unreported_worst = 0.0
 
+    def finish(self, t: float) -> None:
+        """Close the second under way at the end of the run (t [s]), warned as any other, so
+        that a run that did not keep time has said so at least once."""
+        if self._second is not None:
+            self._close_second(t)
+            self._second = None
+
     @property
     def late_share(self) -> float:
         return self.late_steps / self.steps if self.steps else 0.0

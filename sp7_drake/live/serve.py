@@ -192,6 +192,7 @@ class TwinServer:
                 next_sim += period
         finally:
             wall = time.perf_counter() - wall_start
+            self.deadline.finish(self.twin.time())
             self.close()
         return self.summary(wall)
 
