@@ -262,13 +262,35 @@ def test_sensorlog_user_acceleration_has_the_ios_sign(tmp_path):
                     f"0,0,0.05,0,0,-1,0.1")
     rows.append(rows[-1])  # Core Motion repeats a sample now and then
     rec = read_recording(write(tmp_path / "s.csv", "\n".join(rows) + "\n"), "sensorlog")
-    raw = to_kinematic_motion(rec)
-    assert len(raw.t) == 40 and not rec.specific_force
-    np.testing.assert_allclose(raw.values[:, 0], 0.2 * G, atol=1e-9)   # forward
-    np.testing.assert_allclose(raw.values[:, 1:3], 0.0, atol=1e-12)
-    np.testing.assert_allclose(raw.values[:, 5], 0.05)                  # yaw left
+    assert len(rec.t) == 40 and rec.specific_force   # from Core Motion's gravity
+    # the specific force in V: 0.2 g forward, gravity's reaction up
+    np.testing.assert_allclose(rec.acceleration, np.tile([0.2 * G, 0.0, G], (40, 1)), atol=1e-9)
+    np.testing.assert_allclose(rec.rates[:, 2], 0.05)                   # yaw left
     assert any("repeating" in n for n in rec.notes)
     assert not any("mount" in n for n in rec.notes)
+
+
+def test_a_recorded_stop_is_cued_at_neutral_despite_a_gyroscope_bias(tmp_path):
+    """A car standing still for 60 s, the phone flat, Core Motion's rates with a 0.5 deg/s
+    bias: integrated from a level start, the attitude would drift 30 deg and the platform
+    be held tilted; with Core Motion's gravity the specific force stays (0, 0, g) and the
+    bias only passes the rotational high-pass, which washes it out."""
+    from sp7_drake.mca.batch import run_batch
+    from sp7_drake.mca.params import ClassicalMcaParams, neutral_pose
+
+    bias = math.radians(0.5)
+    rows = [SENSORLOG_HEADER] + [
+        f"2026-01-01 10:00:00,{k},{1000 + 0.01 * k:.2f},0,0,0,{bias},{bias},0,0,0,-1,0"
+        for k in range(6000)]
+    path = write(tmp_path / "stop.csv", "\n".join(rows) + "\n")
+    rec = read_recording(path, "sensorlog")
+    assert any("nothing integrated" in n for n in rec.notes)
+    params = ClassicalMcaParams()
+    motion = resample(read_motion(path, "sensorlog"), params.sample_rate_hz)
+    reference = run_batch(params, motion.values).platform_reference[0]
+    last = reference[-int(5 * params.sample_rate_hz):, :6] - np.array(neutral_pose(params))
+    assert np.abs(last[:, 3:5]).max() < math.radians(0.2)   # roll, pitch at neutral
+    assert np.abs(last[:, :2]).max() < 1e-3
 
 
 def test_sensorlog_raw_accelerometer_is_minus_specific_force(tmp_path):

@@ -23,7 +23,9 @@ without them ``accelerometerTimestamp_sinceReboot(s)``, ``accelerometerAccelerat
 physical ones: the raw accelerometer reads (0, 0, -1) g lying flat face up (it is -f/g), and
 ``userAcceleration`` is -a/g (the total acceleration is gravity + userAcceleration, with
 gravity pointing down): so f_D = -g * accelerometerAcceleration and a_D = -g *
-motionUserAcceleration. ``motionGravityX(G)`` ..., when present, checks the mount.
+motionUserAcceleration. ``motionGravityX(G)`` ..., when present, checks the mount and gives
+the specific force, f_D = -g * (motionGravity + motionUserAcceleration): Core Motion's own
+attitude estimate, so nothing is integrated from the gyroscope (whose bias would drift it).
 """
 
 from __future__ import annotations
@@ -216,11 +218,23 @@ def read_sensorlog(path: str | os.PathLike, options: ReadOptions) -> Recording:
     accel = -STANDARD_GRAVITY * np.column_stack([n[c] for c in accel_names])
     rates = np.column_stack([n[c] for c in rate_names])
     mounted = _phone_mount(options)
+    specific = not fused
     if gravity:
-        up = -np.mean(np.column_stack([n[c] for c in gravity]), axis=0)
-        notes += mount_check(up, mounted.mount, "gravity reported by Core Motion")
+        down = np.column_stack([n[c] for c in gravity])
+        notes += mount_check(-np.mean(down, axis=0), mounted.mount,
+                             "gravity reported by Core Motion")
+        # Core Motion's own attitude: gravity + userAcceleration is the raw reading, -f/g,
+        # so the specific force needs no attitude integrated from the gyroscope (which
+        # drifts: 10 deg over a 342 s drive, the car at a standstill cued as pitched).
+        accel = accel - STANDARD_GRAVITY * down
+        specific = True
+        notes.append("specific force from Core Motion's gravity + user acceleration (its own "
+                     "attitude estimate): nothing integrated")
     elif not fused:
         notes += mount_check(np.mean(accel, axis=0), mounted.mount, "specific force")
-    return vehicle_recording(path, t, table.lines, accel, not fused, rates, None, mounted,
+    else:
+        notes.append("no motionGravity columns: the attitude is integrated from the rates "
+                     "(a gyroscope bias drifts it)")
+    return vehicle_recording(path, t, table.lines, accel, specific, rates, None, mounted,
                              tuple(notes))
 
