@@ -54,7 +54,9 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rates", choices=("body", "euler"), help="wx,wy,wz are body rates "
                         "(default) or rates of the roll, pitch, yaw columns")
     parser.add_argument("--mount", metavar="MOUNT", help="device axes in the vehicle: flat, "
-                        "upright or ROLL,PITCH,YAW [deg]")
+                        "upright, ROLL,PITCH,YAW [deg], or auto (fitted: the tilt from the "
+                        "first 2 s standing still, the heading from the first sustained "
+                        "acceleration; needs the specific force)")
     parser.add_argument("--protocol", type=pathlib.Path, metavar="FILE.xml",
                         help="FlightGear protocol XML of a flightgear log")
     parser.add_argument("--start", type=float, metavar="S", help="start of the excerpt to run "
@@ -100,7 +102,7 @@ def read_options(args):
     from sp7_drake.config import load_typed
     from sp7_drake.motion.mapping_file import ColumnMapFile
     from sp7_drake.motion.options import (OptionError, ReadOptions, Units,
-                                          mount_rotation, parse_columns, parse_units)
+                                          check_mount, parse_columns, parse_units)
 
     fmt = args.format or ("csv" if args.columns else "native")
     mapped = {"columns": {}, "units": Units(), "frame": "flu", "rates": "body", "mount": None}
@@ -119,7 +121,7 @@ def read_options(args):
             if getattr(args, name) is not None:
                 mapped[name] = getattr(args, name)
         if mapped["mount"] is not None:
-            mount_rotation(mapped["mount"])
+            check_mount(mapped["mount"])
     except OptionError as e:
         raise ArgumentError(str(e)) from None
     if fmt != "csv" and (mapped["columns"] or args.units or args.frame or args.rates):
@@ -139,7 +141,7 @@ def _mapping_problems(spec) -> list:
     from sp7_drake.config import Problem
     from sp7_drake.motion.options import (ACCELERATION_UNITS, ANGLE_UNITS, FRAMES,
                                           RATE_KINDS, RATE_UNITS, TIME_UNITS, OptionError,
-                                          check_mapping, mount_rotation)
+                                          check_mapping, check_mount)
 
     problems = []
     for field, table in (("time", TIME_UNITS), ("acceleration", ACCELERATION_UNITS),
@@ -157,7 +159,7 @@ def _mapping_problems(spec) -> list:
         problems.append(Problem("columns", str(e).removeprefix("--columns: ")))
     try:
         if spec.mount != "none":
-            mount_rotation(spec.mount)
+            check_mount(spec.mount)
     except OptionError as e:
         problems.append(Problem("mount", str(e).removeprefix("--mount: ")))
     return problems

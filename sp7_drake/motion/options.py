@@ -8,8 +8,9 @@ On the command line (``sp7 mca`` and ``sp7 simulate``)::
     --units time=ms,acceleration=g,rate=deg/s,angle=deg
     --frame flu|frd                 x forward, y left, z up | x forward, y right, z down
     --rates body|euler              body angular velocity | rates of roll, pitch, yaw
-    --mount flat|upright|R,P,Y      the device's axes in the vehicle (phones: x right, y top
-                                    of the screen, z out of the screen)
+    --mount flat|upright|R,P,Y|auto the device's axes in the vehicle (phones: x right, y top
+                                    of the screen, z out of the screen; auto: fitted from the
+                                    still start and the first sustained acceleration)
 
 Quantities (the left-hand names): ``t``; ``fx, fy, fz`` specific force (what an accelerometer
 reads, gravity included) or ``ax, ay, az`` kinematic acceleration (gravity removed); ``wx,
@@ -105,6 +106,16 @@ def parse_units(text: str, base: Units | None = None) -> Units:
     return dataclasses.replace(base or Units(), **values)
 
 
+AUTO_MOUNT = "auto"
+"""--mount auto: fitted from the data (sp7_drake.motion.mount_fit)."""
+
+
+def check_mount(mount: str) -> None:
+    """Refuse a --mount that is not auto, a named mount or R,P,Y."""
+    if mount != AUTO_MOUNT:
+        mount_rotation(mount)
+
+
 def mount_rotation(mount: str) -> np.ndarray:
     """R_VD of a named mount or of "R,P,Y" [deg] (Drake RollPitchYaw of the device in V)."""
     if mount in MOUNTS:
@@ -115,7 +126,7 @@ def mount_rotation(mount: str) -> np.ndarray:
     except ValueError:
         rpy = []
     if len(rpy) != 3 or not all(math.isfinite(v) and abs(v) <= 360.0 for v in rpy):
-        raise OptionError(f"--mount: {mount!r} is not one of {', '.join(MOUNTS)} nor "
+        raise OptionError(f"--mount: {mount!r} is not auto, one of {', '.join(MOUNTS)}, nor "
                           "ROLL,PITCH,YAW in degrees (each within +-360)")
     return rpy_matrices(np.radians([rpy]))[0]
 

@@ -41,7 +41,7 @@ import zlib
 import numpy as np
 
 from sp7_drake.input_errors import MotionInputError
-from sp7_drake.motion.options import ReadOptions, mount_rotation
+from sp7_drake.motion.options import AUTO_MOUNT, ReadOptions, mount_rotation
 from sp7_drake.motion.recording import Recording, vehicle_recording
 from sp7_drake.tables import header_cells, read_columns, repeated_rows
 from sp7_drake.units import STANDARD_GRAVITY
@@ -182,6 +182,8 @@ def _phone_mount(options: ReadOptions) -> ReadOptions:
 def mount_check(up_d: np.ndarray, mount: str, what: str) -> list[str]:
     """A warning when the mean specific force (pointing up) of a device, seen through the
     mount, is more than MOUNT_TOLERANCE_DEG from the vehicle's up."""
+    if mount == AUTO_MOUNT:
+        return []   # fitted to this very gravity
     up_v = mount_rotation(mount) @ up_d
     norm = float(np.linalg.norm(up_v))
     if norm < 1e-9:
@@ -191,9 +193,13 @@ def mount_check(up_d: np.ndarray, mount: str, what: str) -> list[str]:
         return []
     axis = "xyz"[int(np.argmax(np.abs(up_d)))]
     sign = "+" if up_d[int(np.argmax(np.abs(up_d)))] > 0 else "-"
+    from sp7_drake.motion.mount_fit import rpy_deg, tilt_to_up
+
+    fits = ",".join(f"{v:.0f}" for v in rpy_deg(tilt_to_up(up_d)))
     return [f"warning: with --mount {mount} the {what} points {angle:.0f} deg away from the "
             f"vehicle's up (it is along the device's {sign}{axis} axis): is the mount right? "
-            "(lying screen up: flat; in a dashboard holder: upright; else ROLL,PITCH,YAW)"]
+            f"--mount {fits} puts it up (the heading about the vertical kept as it is), "
+            "--mount auto also finds the heading from the first sustained acceleration"]
 
 
 def read_sensorlog(path: str | os.PathLike, options: ReadOptions) -> Recording:

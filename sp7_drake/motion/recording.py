@@ -28,7 +28,7 @@ import numpy as np
 from sp7_drake.frames import rpy_matrices
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.attitude import integrate_body_rates
-from sp7_drake.motion.options import (OptionError, ReadOptions, frd_to_flu_angles,
+from sp7_drake.motion.options import (AUTO_MOUNT, OptionError, ReadOptions, frd_to_flu_angles,
                                       frd_to_flu_vectors, mount_rotation)
 from sp7_drake.motion.signal import RawMotion
 from sp7_drake.tables import repeated_rows
@@ -173,10 +173,33 @@ def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
         if euler or attitude is not None:
             raise OptionError("--mount rotates a device's body vectors; the attitude columns "
                               "(and --rates euler) describe the vehicle: drop one or the other")
-        r_vd = mount_rotation(options.mount)
+        if options.mount == AUTO_MOUNT:
+            r_vd, note = _auto_mount(path, t, accel, specific_force)
+            notes = (*notes, note)
+        else:
+            r_vd = mount_rotation(options.mount)
         accel, rates = accel @ r_vd.T, rates @ r_vd.T
     return Recording(t=t, acceleration=accel, specific_force=specific_force, rates=rates,
                      euler_rates=euler, attitude=attitude, source=os.fspath(path), notes=notes)
+
+
+def _auto_mount(path, t, accel, specific_force) -> tuple[np.ndarray, str]:
+    """--mount auto: R_VD fitted to the device's specific force (sp7_drake.motion.mount_fit)
+    and the note that says what was found."""
+    from sp7_drake.motion.mount_fit import STILL_S, fit_mount
+
+    if not specific_force:
+        raise OptionError("--mount auto fits the tilt to gravity, and this file's acceleration "
+                          "has none (acceleration without g): give --mount")
+    try:
+        fit = fit_mount(t, accel)
+    except ValueError as e:
+        raise MotionInputError(path, None, str(e)) from None
+    heading = (f"the heading from the acceleration at {fit.heading_from_s:.1f} s"
+               if fit.heading_from_s is not None else
+               "no sustained acceleration for the heading: the device's own kept")
+    return fit.r_vd, (f"--mount auto found --mount {fit.option()} (the tilt from the first "
+                      f"{STILL_S:g} s, {heading})")
 
 
 def body_rates_of(rec: Recording) -> np.ndarray:
