@@ -57,6 +57,9 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
                         "upright, ROLL,PITCH,YAW [deg], or auto (fitted: the tilt from the "
                         "first 2 s standing still, the heading from the first sustained "
                         "acceleration; needs the specific force)")
+    parser.add_argument("--gyro-bias", choices=("auto",), help="auto: remove the gyroscope's "
+                        "bias, its mean reading where the vehicle stands still (device "
+                        "recordings; without it a bias above 0.2 deg/s is pointed out)")
     parser.add_argument("--protocol", type=pathlib.Path, metavar="FILE.xml",
                         help="FlightGear protocol XML of a flightgear log")
     parser.add_argument("--start", type=float, metavar="S", help="start of the excerpt to run "
@@ -70,7 +73,7 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
                              "(default 0)")
 
 
-READING_OPTIONS = ("format", "columns", "units", "frame", "rates", "mount", "protocol",
+READING_OPTIONS = ("format", "columns", "units", "frame", "rates", "mount", "gyro_bias", "protocol",
                    "start", "end", "max_gap")
 
 
@@ -134,7 +137,11 @@ def read_options(args):
     if args.mount is not None and fmt not in ("csv", "phyphox", "sensorlog"):
         raise ArgumentError(f"--mount applies to device recordings (csv, phyphox, sensorlog), "
                             f"not to --format {fmt}")
-    return fmt, ReadOptions(protocol=args.protocol, **mapped)
+    gyro_bias = getattr(args, "gyro_bias", None)
+    if gyro_bias is not None and fmt not in ("csv", "phyphox", "sensorlog"):
+        raise ArgumentError("--gyro-bias applies to device recordings (csv, phyphox, "
+                            f"sensorlog), not --format {fmt}")
+    return fmt, ReadOptions(protocol=args.protocol, gyro_bias=gyro_bias, **mapped)
 
 
 def _mapping_problems(spec) -> list:

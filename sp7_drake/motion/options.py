@@ -67,6 +67,7 @@ class ReadOptions:
     rates: str = "body"
     mount: str | None = None      # None: the format's own default
     protocol: pathlib.Path | None = None   # FlightGear protocol XML (None: the shipped one)
+    gyro_bias: str | None = None  # "auto": remove the bias seen at standstill
 
 
 def parse_columns(text: str) -> dict[str, str]:

@@ -21,6 +21,7 @@ y left, z up) and Drake's RollPitchYaw R_WV = Rz(yaw) Ry(pitch) Rx(roll) of V in
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 
 import numpy as np
@@ -164,6 +165,9 @@ def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
     if len(t) < 2:
         raise MotionInputError(path, None, f"needs at least 2 samples, found {len(t)}")
     check_bounds(path, lines, accel, rates, attitude)
+    rates, bias_note = _gyro_bias(t, accel, rates, specific_force, options.gyro_bias == "auto")
+    if bias_note:
+        notes = (*notes, bias_note)
     euler = options.rates == "euler"
     if options.frame == "frd":
         accel = frd_to_flu_vectors(accel)
@@ -181,6 +185,25 @@ def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
         accel, rates = accel @ r_vd.T, rates @ r_vd.T
     return Recording(t=t, acceleration=accel, specific_force=specific_force, rates=rates,
                      euler_rates=euler, attitude=attitude, source=os.fspath(path), notes=notes)
+
+
+def _gyro_bias(t, accel, rates, specific_force: bool, remove: bool):
+    """(rates, note or None): the gyroscope's bias at standstill pointed out, or removed."""
+    from sp7_drake.motion.gyro_bias import WARN_BIAS, gyro_bias
+
+    bias, seconds = gyro_bias(t, accel, rates, specific_force)
+    if bias is None:
+        return rates, ("--gyro-bias auto: less than 2 s standing still, no bias removed"
+                       if remove else None)
+    text = ", ".join(f"{math.degrees(b):+.2f}" for b in bias)
+    if remove:
+        return rates - bias, (f"gyroscope bias ({text}) deg/s, seen over {seconds:.0f} s "
+                              "standing still, removed")
+    if np.any(np.abs(bias) > WARN_BIAS):
+        return rates, (f"warning: the gyroscope reads ({text}) deg/s (the file's axes) over "
+                       f"{seconds:.0f} s "
+                       "standing still: a bias, cued as rotation (--gyro-bias auto removes it)")
+    return rates, None
 
 
 def _auto_mount(path, t, accel, specific_force) -> tuple[np.ndarray, str]:
