@@ -73,8 +73,8 @@ def add_motion_options(parser: argparse.ArgumentParser) -> None:
                              "(default 0)")
 
 
-READING_OPTIONS = ("format", "columns", "units", "frame", "rates", "mount", "gyro_bias", "protocol",
-                   "start", "end", "max_gap")
+READING_OPTIONS = ("format", "columns", "units", "frame", "rates", "mount", "gyro_bias",
+                   "protocol", "start", "end", "max_gap")
 
 
 def check_motion_arguments(args, has_file: bool = True) -> None:
