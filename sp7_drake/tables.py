@@ -252,6 +252,7 @@ def read_columns(
     names: Sequence[str] | None = None,
     delimiter: str | None = None,
     min_rows: int = 2,
+    exact: bool = False,
 ) -> SelectedColumns:
     """Read the named columns of a delimited text table; every other column is ignored.
 
@@ -263,7 +264,9 @@ def read_columns(
 
     Every cell of a ``numeric`` column must be a finite plain decimal number; ``text`` columns
     are returned as they are. Raises MotionInputError with the line and column of the first
-    problem, or naming the missing columns and the ones the file has.
+    problem, or naming the missing columns and the ones the file has. exact: every row must
+    have exactly as many fields as the header or ``names`` (else only enough for the columns
+    read).
     """
     raw = _read_text(path)
     physical = raw.splitlines()
@@ -313,7 +316,7 @@ def read_columns(
             cells = split(line)
         except csv.Error as e:
             raise MotionInputError(path, line_no, f"malformed line: {e}") from None
-        if len(cells) < needed:
+        if len(cells) < needed or (exact and len(cells) != len(header)):
             raise MotionInputError(path, line_no, f"expected {len(header)} fields, "
                                    f"found {len(cells)}")
         rows.append(cells)

@@ -16,7 +16,16 @@ node:
   defines as the rates of the Euler angles, converted to body rates with the attitude.
 
 Everything is converted to V (x forward, y left, z up) and SI; other chunks are ignored. A
-first line that is not numeric (a ``<preamble>`` header) is skipped.
+first line that is not numeric (a ``<preamble>`` header) is skipped; a line with another
+number of fields than the protocol has chunks is refused at that line.
+
+FlightGear's own logger (``/logging/log`` in the property tree) writes another CSV: a header
+``Time`` then each entry's ``<title>`` (its property path when it has none), then per row the
+simulated time [s] and each property's value as text (empty when the property does not exist;
+a tick that catches up writes identical rows, which are dropped). Its columns are mapped by
+title: to the entries' ``<property>`` of the logging XML given as ``--protocol``, else by the
+titles alone when they are the property paths (or their unambiguous last parts, e.g.
+``x-accel-fps_sec``). Unknown and empty columns are ignored and named once.
 """
 
 from __future__ import annotations
@@ -29,10 +38,10 @@ import xml.etree.ElementTree as ElementTree
 
 import numpy as np
 
-from sp7_drake.input_errors import InputFileError
+from sp7_drake.input_errors import InputFileError, MotionInputError
 from sp7_drake.motion.options import ReadOptions
 from sp7_drake.motion.recording import Recording, vehicle_recording
-from sp7_drake.tables import read_columns
+from sp7_drake.tables import header_cells, read_columns
 from sp7_drake.units import DEG, FOOT
 
 DEFAULT_PROTOCOL = pathlib.Path(__file__).resolve().parents[1] / "data" / \
@@ -121,7 +130,11 @@ def _require(protocol: Protocol, path, nodes: tuple[str, ...], what: str) -> Non
 
 
 def read_flightgear(path: str | os.PathLike, options: ReadOptions) -> Recording:
-    """Read a FlightGear generic-protocol log into a Recording in V (see the module doc)."""
+    """Read a FlightGear log, generic-protocol or the logger's CSV, into a Recording in V (see
+    the module doc)."""
+    header, _ = header_cells(path)
+    if header and header[0] == "Time":
+        return _read_logging_csv(path, options, header)
     protocol_path = options.protocol or DEFAULT_PROTOCOL
     protocol = read_protocol(protocol_path)
     time_node = next((n for n in TIME_NODES if protocol.index(n) is not None), None)
@@ -139,7 +152,7 @@ def read_flightgear(path: str | os.PathLike, options: ReadOptions) -> Recording:
     wanted = [time_node, *FORCE_NODES, *rate_nodes, *(ATTITUDE_NODES if has_attitude else ())]
     columns = {n: names[protocol.index(n)] for n in wanted}
     table = read_columns(path, list(columns.values()), names=names,
-                         delimiter=protocol.separator)
+                         delimiter=protocol.separator, exact=True)
 
     def node(n: str) -> np.ndarray:
         chunk = protocol.chunks[protocol.index(n)]
@@ -155,3 +168,92 @@ def read_flightgear(path: str | os.PathLike, options: ReadOptions) -> Recording:
                              (f"FlightGear protocol {protocol_path}: "
                               + ("body rates p, q, r" if body else
                                  "Euler-angle rates converted to body rates"),))
+
+
+KNOWN_NODES = (*FORCE_NODES, *BODY_RATE_NODES, *EULER_RATE_NODES, *ATTITUDE_NODES)
+
+
+def logging_titles(path: str | os.PathLike) -> dict[str, str]:
+    """title -> property of the enabled entries of a logging XML's /logging/log (a title
+    left out is the property path). Raises ProtocolError naming the file."""
+    try:
+        root = ElementTree.parse(path).getroot()
+    except FileNotFoundError:
+        raise ProtocolError(path, None, "file not found") from None
+    except (ElementTree.ParseError, OSError) as e:
+        raise ProtocolError(path, None, f"not a readable XML file: {e}") from None
+    logs = root.findall(".//logging/log")
+    if not logs:
+        what = ("a generic protocol (<generic><output>): it describes a generic log, and "
+                "this file is the logger's CSV (header 'Time,...'); give its logging XML "
+                "or none") if root.find("./generic/output") is not None else \
+            "no <logging><log> section"
+        raise ProtocolError(path, None, what)
+    titles = {}
+    for log in logs:
+        for entry in log.findall("entry"):
+            node = (entry.findtext("property") or "").strip()
+            enabled = (entry.findtext("enabled") or "true").strip().lower() != "false"
+            if node and enabled:
+                titles[(entry.findtext("title") or node).strip()] = node
+    return titles
+
+
+def _property_of_title(title: str) -> str | None:
+    """A title that is a known property path, or the unambiguous last part of one."""
+    if title in KNOWN_NODES:
+        return title
+    matches = [n for n in KNOWN_NODES if n.rsplit("/", 1)[-1] == title]
+    return matches[0] if len(matches) == 1 else None
+
+
+def _read_logging_csv(path, options: ReadOptions, header: list[str]) -> Recording:
+    titles = logging_titles(options.protocol) if options.protocol is not None else {}
+    nodes = {}
+    unknown = []
+    for title in header[1:]:
+        node = titles.get(title) or _property_of_title(title)
+        if node in KNOWN_NODES and node not in nodes.values():
+            nodes[title] = node
+        elif title:
+            unknown.append(title)
+    cells = read_columns(path, ["Time"], list(nodes))
+    empty = [title for title in nodes if not any(c.strip() for c in cells.text[title])]
+    for title in empty:
+        del nodes[title]
+    column_of = {node: title for title, node in nodes.items()}
+    source = f"--protocol {options.protocol}" if options.protocol else "its titles"
+
+    def have(group) -> bool:
+        return all(n in column_of for n in group)
+
+    body = have(BODY_RATE_NODES)
+    rate_nodes = BODY_RATE_NODES if body else EULER_RATE_NODES
+    needed = [*FORCE_NODES, *rate_nodes, *([] if body else ATTITUDE_NODES)]
+    missing = [n for n in needed if n not in column_of]
+    if missing:
+        raise MotionInputError(path, 1, (
+            "a FlightGear logging CSV without " + ", ".join(missing) + f" (mapped by {source}; "
+            + (f"empty columns: {', '.join(empty)}; " if empty else "")
+            + (f"not known: {', '.join(unknown)}; " if unknown else "")
+            + "--protocol LOGGING.xml maps titles to properties)"))
+    attitude_nodes = ATTITUDE_NODES if have(ATTITUDE_NODES) else ()
+    wanted = [*needed, *(n for n in attitude_nodes if n not in needed)]
+    table = read_columns(path, ["Time", *(column_of[n] for n in wanted)])
+
+    def node(n: str) -> np.ndarray:
+        return table.numbers[column_of[n]]
+
+    force = np.column_stack([node(n) for n in FORCE_NODES]) * FOOT
+    rates = np.column_stack([node(n) for n in rate_nodes]) * (1.0 if body else DEG)
+    attitude = np.column_stack([node(n) for n in ATTITUDE_NODES]) * DEG \
+        if attitude_nodes else None
+    frd = dataclasses.replace(options, frame="frd", rates="body" if body else "euler",
+                              mount=None)
+    said = [f"FlightGear logging CSV, columns mapped by {source}: "
+            + ", ".join(f"{column_of[n]} = {n}" for n in wanted)]
+    if unknown or empty:
+        said.append("ignored: " + ", ".join([*(f"{u} (not known)" for u in unknown),
+                                             *(f"{e} (empty)" for e in empty)]))
+    return vehicle_recording(path, table.numbers["Time"], table.lines, force, True, rates,
+                             attitude, frd, tuple(said))
