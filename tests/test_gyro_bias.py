@@ -70,3 +70,13 @@ def test_the_option_belongs_to_device_recordings(tmp_path):
     result = sp7("mca", "--scenario", "braking", "--gyro-bias", "auto", "--out", tmp_path / "a")
     assert result.returncode == 2 and "--gyro-bias" in result.stderr
     assert not (tmp_path / "a").exists()
+
+
+def test_still_windows_that_disagree_tell_no_bias():
+    """Standing still, then turning on the spot at 2 deg/s: no bias, a rotation."""
+    t = np.arange(0, 10, 0.01)
+    force = np.tile([0.0, 0.0, G], (len(t), 1))
+    rates = np.zeros((len(t), 3))
+    rates[t > 5, 2] = np.radians(2.0)
+    bias, seconds = gyro_bias(t, force, rates, True)
+    assert bias is None and seconds > 5

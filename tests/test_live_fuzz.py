@@ -21,7 +21,9 @@ from sp7_drake.twin.pipeline import load_pipeline_parts
 BATCHES = 100          # x BATCH datagrams = 10^5 per listener
 BATCH = 1000
 TEMPLATES = 20         # hypothesis draws these per batch; expand() mutates them to BATCH
-BURST = 100            # sent back to back, then a probe waits for the listener to catch up
+BURST = 25             # sent back to back, then a probe waits for the listener to catch up:
+                       # few enough for the default socket buffer (a busy listener must not
+                       # lose datagrams the kernel dropped, which it could never count)
 PARTS = load_pipeline_parts()
 LOWER, UPPER = box_bounds(PARTS.mca.workspace)
 

@@ -93,8 +93,10 @@ def test_a_local_cluster_gives_the_same_results(pool_results, tmp_path):
     from distributed import LocalCluster
 
     (tmp_path / "sweep.yaml").write_text(SWEEP)
+    # the dashboard on a free loopback port: a fixed one (8787) collides with any other
+    # cluster on the machine, another test run's included
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as cluster:
+                      dashboard_address="127.0.0.1:0") as cluster:
         result = sp7("sweep", tmp_path / "sweep.yaml", "--out", tmp_path / "out",
                      "--scheduler", cluster.scheduler_address)
     assert result.returncode == 0, result.stderr

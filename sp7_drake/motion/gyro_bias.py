@@ -27,6 +27,8 @@ DIRECTION_TOLERANCE_DEG = 2.0
 RATE_STD = math.radians(1.0)  # [rad/s]
 WARN_BIAS = math.radians(0.2)
 """A bias above this [rad/s] on any axis is pointed out."""
+CONSISTENCY = math.radians(0.2)
+"""Largest spread of the still windows' mean rates [rad/s] that is still one bias."""
 MIN_STILL_S = 2.0
 """Less standing still than this [s] tells no bias."""
 
@@ -65,10 +67,19 @@ def still_windows(t: np.ndarray, acceleration: np.ndarray, rates: np.ndarray,
 
 def gyro_bias(t, acceleration, rates, specific_force: bool):
     """(bias (3,) [rad/s], seconds still) over the still windows, or (None, seconds) when
-    they add up to less than MIN_STILL_S."""
+    they add up to less than MIN_STILL_S or do not agree (a bias is one constant: still
+    windows whose mean rates differ by more than CONSISTENCY show a real rotation, e.g. a
+    turn on the spot)."""
+    t = np.asarray(t, float)
+    rates = np.asarray(rates, float)
     mask = still_windows(t, acceleration, rates, specific_force)
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
     seconds = float(mask.sum() * dt)
     if seconds < MIN_STILL_S:
         return None, seconds
-    return np.asarray(rates, float)[mask].mean(axis=0), seconds
+    window = np.floor((t - t[0]) / STILL_WINDOW_S).astype(int)
+    means = np.array([rates[mask & (window == w)].mean(axis=0)
+                      for w in np.unique(window[mask])])
+    if np.any(means.max(axis=0) - means.min(axis=0) > CONSISTENCY):
+        return None, seconds
+    return rates[mask].mean(axis=0), seconds
