@@ -57,3 +57,16 @@ def csv_rows(path: pathlib.Path) -> list[dict]:
     """The rows of a CSV file with a header, as dicts of strings."""
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+def udp_receive_drops() -> int | None:
+    """The kernel's count of UDP datagrams dropped for a full receive buffer (all sockets of
+    the machine, Linux's /proc/net/snmp RcvbufErrors), or None where it cannot be read. A
+    listener cannot count what never reached it: on a busy machine the tests allow that
+    many (machine-wide, so an upper bound of this test's losses)."""
+    try:
+        with open("/proc/net/snmp") as snmp:
+            lines = [line.split() for line in snmp if line.startswith("Udp:")]
+        return int(lines[1][lines[0].index("RcvbufErrors")])
+    except (OSError, ValueError, IndexError):
+        return None

@@ -1,5 +1,6 @@
 """Random and mutated datagrams at both live listeners (10^5 in all, bounded in time): no
-crash, every datagram counted as accepted or rejected with a reason, the server still
+crash, every datagram that reached it (the kernel's drops for a full buffer aside, which a
+busy machine makes) counted as accepted or rejected with a reason, the server still
 answers a CONNECT (a STAT) afterwards, no pose outside the box."""
 
 import socket
@@ -11,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from live_processes import (LOOPBACK, csv_rows, free_ports, sp7_process, stop, summary,
-                            udp_socket)
+                            udp_receive_drops, udp_socket)
 from sp7_drake.live.plugin import CONTROL_WORDS, PLUGIN_FLOATS
 from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, ReplyCode,
                                      decode_frame, encode_frame)
@@ -135,7 +136,14 @@ def _until_answered(ask, program: str, tries: int = 3000) -> None:
     raise TimeoutError(f"{program} did not answer within {tries * 0.1:g} s")
 
 
+def kernel_drops(before: int | None) -> int:
+    """Datagrams the kernel dropped since before (0 where it does not say)."""
+    after = udp_receive_drops()
+    return after - before if before is not None and after is not None else 0
+
+
 def test_the_controller_twin_survives_random_datagrams(tmp_path):
+    drops_before = udp_receive_drops()
     (port,) = free_ports(1)
     out = tmp_path / "server"
     sent = {"fuzz": 0, "probe": 0, "startup": 0}
@@ -171,7 +179,8 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     s = summary(out)
     # Every datagram counted, each either accepted or rejected with a logged reason (of the
     # probes sent while the server was starting, the answered one and perhaps some before).
-    assert 2 <= s["datagrams"] - sent["fuzz"] - sent["probe"] <= sent["startup"]
+    dropped = kernel_drops(drops_before)
+    assert 2 - dropped <= s["datagrams"] - sent["fuzz"] - sent["probe"] <= sent["startup"]
     assert s["session"]["accepted"] + s["session"]["rejected"] == s["datagrams"]
     events = csv_rows(out / "events.csv")
     rejected = [e for e in events if e["kind"] == "rejected"]
@@ -184,6 +193,7 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
 
 
 def test_the_cueing_manager_survives_random_datagrams(tmp_path):
+    drops_before = udp_receive_drops()
     listen, control, controller = free_ports(3)
     out = tmp_path / "cue"
     counts = {"plugin": 0, "control": 0, "stat": 0, "startup": 0}
@@ -257,10 +267,11 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
             serve_controller()
     assert code == 0, err
     s = summary(out)["counts"]
-    assert s["plugin_datagrams"] == counts["plugin"]
+    dropped = kernel_drops(drops_before)
+    assert counts["plugin"] - dropped <= s["plugin_datagrams"] <= counts["plugin"]
     # the control words, the STATs, QUIT, and of the STATs sent while the manager was
     # starting, the answered one and perhaps some before
-    assert 1 <= s["control_words"] - counts["control"] - counts["stat"] - 1 <= \
+    assert 1 - dropped <= s["control_words"] - counts["control"] - counts["stat"] - 1 <= \
         counts["startup"]
     resampled = summary(out)["resampler"]["accepted"]
     assert s["plugin_invalid"] + s["plugin_stale"] + s["plugin_ignored"] + resampled == \
@@ -271,7 +282,7 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
     assert resampled > 500 and s["sessions"] >= 5
     # It streamed targets between the fuzz (how many depends on how fast this machine runs
     # the batches: at 60 Hz, not per datagram) and the controller got what it sent.
-    assert len(targets) > 20 and len(targets) >= 0.9 * s["targets_sent"], \
+    assert len(targets) > 20 and len(targets) >= 0.9 * s["targets_sent"] - dropped, \
         (len(targets), s["targets_sent"])
     poses = np.array(targets)
     assert np.all(poses >= LOWER) and np.all(poses <= UPPER)
