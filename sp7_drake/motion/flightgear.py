@@ -82,14 +82,20 @@ class Protocol:
         return nodes.index(node) if node in nodes else None
 
 
-def read_protocol(path: str | os.PathLike) -> Protocol:
-    """Parse a generic protocol XML's <output> (Raises ProtocolError naming the file)."""
+def _xml_root(path: str | os.PathLike) -> ElementTree.Element:
+    """The root element of an XML file (Raises ProtocolError naming the file)."""
     try:
         root = ElementTree.parse(path).getroot()
     except FileNotFoundError:
         raise ProtocolError(path, None, "file not found") from None
     except (ElementTree.ParseError, OSError) as e:
         raise ProtocolError(path, None, f"not a readable XML file: {e}") from None
+    return root
+
+
+def read_protocol(path: str | os.PathLike) -> Protocol:
+    """Parse a generic protocol XML's <output> (Raises ProtocolError naming the file)."""
+    root = _xml_root(path)
     output = root.find("./generic/output")
     if output is None:
         raise ProtocolError(path, None, "no <generic><output> section")
@@ -176,12 +182,7 @@ KNOWN_NODES = (*FORCE_NODES, *BODY_RATE_NODES, *EULER_RATE_NODES, *ATTITUDE_NODE
 def logging_titles(path: str | os.PathLike) -> dict[str, str]:
     """title -> property of the enabled entries of a logging XML's /logging/log (a title
     left out is the property path). Raises ProtocolError naming the file."""
-    try:
-        root = ElementTree.parse(path).getroot()
-    except FileNotFoundError:
-        raise ProtocolError(path, None, "file not found") from None
-    except (ElementTree.ParseError, OSError) as e:
-        raise ProtocolError(path, None, f"not a readable XML file: {e}") from None
+    root = _xml_root(path)
     logs = root.findall(".//logging/log")
     if not logs:
         what = ("a generic protocol (<generic><output>): it describes a generic log, and "
