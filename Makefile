@@ -23,7 +23,8 @@ demo: $(STAMP)
 	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo --html outputs/demo/replay.html
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -p no:cacheprovider
+	@echo "== test: the whole suite on every core (pytest-xdist; ~8 min on 2 cores)"
+	$(BIN)/python -m pytest -p no:cacheprovider -n auto
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_mca.py

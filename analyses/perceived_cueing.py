@@ -33,7 +33,7 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 def inputs(fs: float) -> dict[str, np.ndarray]:
     """Every scenario and the X-Plane recording at fs [Hz]."""
     out = {i.name: make_scenario(i.name, fs).values for i in list_scenarios()}
-    out["xplane_test3"] = resample(read_motion(REPO / "tests" / "data" / "xplane_test3_sp7.csv",
+    out["xplane_test3"] = resample(read_motion(REPO / "examples" / "xplane_flight.csv",
                                                "xplane-sp7"), fs).values
     return out
 

@@ -29,7 +29,7 @@ from sp7_drake.motion.scenarios import list_scenarios, make_scenario  # noqa: E4
 from sp7_drake.motion.signal import resample  # noqa: E402
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-XPLANE = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+XPLANE = REPO / "examples" / "xplane_flight.csv"
 COLUMNS = POSE_AXES + ("tilt_rate_deg_s", "tilt_acc_deg_s2")
 
 

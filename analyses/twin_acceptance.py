@@ -41,8 +41,8 @@ def acceptance(options: PlantOptions, seconds: float | None = None) -> list[tupl
     commanded = commanded_params(params, TrackingMargin())
     limits = drive_arrays(actuators)
     inputs = {i.name: make_scenario(i.name, 125.0).values for i in list_scenarios()}
-    inputs["xplane_test3"] = resample(read_motion(REPO / "tests" / "data" /
-                                                  "xplane_test3_sp7.csv", "xplane-sp7"),
+    inputs["xplane_test3"] = resample(read_motion(REPO / "examples" / "xplane_flight.csv",
+                                                  "xplane-sp7"),
                                       125.0).values
     rows = []
     for name, u in inputs.items():

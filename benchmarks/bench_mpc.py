@@ -30,7 +30,7 @@ from sp7_drake.mpc.qp import stacked
 from sp7_drake.perception.params import PerceptionParams
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-RECORDING = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+RECORDING = REPO / "examples" / "xplane_flight.csv"
 
 
 def osqp_on(controller, problems) -> tuple[np.ndarray, dict]:

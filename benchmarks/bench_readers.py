@@ -36,7 +36,7 @@ def phone_log(path: pathlib.Path, rows: int) -> None:
 
 
 def main() -> None:
-    xplane = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+    xplane = REPO / "examples" / "xplane_flight.csv"
     seconds = best_of(3, lambda: read_motion(xplane, "xplane-sp7"))
     print(f"xplane-sp7  5186 rows: {seconds * 1e3:7.1f} ms ({5186 / seconds:,.0f} rows/s)")
     with tempfile.TemporaryDirectory() as folder:

@@ -15,7 +15,7 @@ from sp7_drake.mca.report import REFERENCE_COLUMNS
 from conftest import sp7
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-XPLANE = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+XPLANE = REPO / "examples" / "xplane_flight.csv"
 
 
 
@@ -508,7 +508,7 @@ def test_every_option_of_every_command_says_what_it_is():
 
 
 def test_mca_takes_its_motion_file_as_input_too(tmp_path):
-    result = sp7("mca", "--input", REPO / "tests" / "data" / "xplane_test3_sp7.csv",
+    result = sp7("mca", "--input", REPO / "examples" / "xplane_flight.csv",
                  "--format", "xplane-sp7", "--end", "72", "--out", tmp_path / "run")
     assert result.returncode == 0, result.stderr
     both = sp7("mca", "a.csv", "--input", "b.csv", "--out", tmp_path / "other")
@@ -517,7 +517,7 @@ def test_mca_takes_its_motion_file_as_input_too(tmp_path):
 
 def test_mca_and_simulate_keep_the_input_files_own_time(tmp_path):
     """One time convention: after --start both write the file's time stamps."""
-    recording = REPO / "tests" / "data" / "xplane_test3_sp7.csv"
+    recording = REPO / "examples" / "xplane_flight.csv"
     first = {}
     for command in ("mca", "simulate"):
         out = tmp_path / command

@@ -13,7 +13,7 @@ from sp7_drake.motion.signal import Gap
 from sp7_drake.motion.xplane import OGL_TO_ENU, xplane_sp7_kinematics
 from sp7_drake.units import DEG, STANDARD_GRAVITY
 
-XPLANE_FILE = Path(__file__).parent / "data" / "xplane_test3_sp7.csv"
+XPLANE_FILE = Path(__file__).parents[1] / "examples" / "xplane_flight.csv"
 HEADER = "t,fx,fy,fz,wx,wy,wz"
 ROW = "0.0,0.1,0.2,0.3,0.4,0.5,0.6"
 

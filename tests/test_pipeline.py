@@ -103,7 +103,7 @@ def test_bad_margin_in_the_pipeline_is_refused_naming_the_field(tmp_path):
 def test_true_pose_stays_in_the_box_where_the_reference_rides_its_boundary():
     # The aerobatic X-Plane flight drives heave to the boundary from t = 38.1 s.
     parts = load_pipeline_parts(REPO / "diagrams" / "sp7_full.yaml")
-    motion = resample(read_motion(REPO / "tests" / "data" / "xplane_test3_sp7.csv",
+    motion = resample(read_motion(REPO / "examples" / "xplane_flight.csv",
                                   "xplane-sp7"), 125.0).values
     run = simulate_twin(motion, parts.commanded_mca, parts.geometry, parts.actuators,
                         parts.plant_options, duration_s=42.0, sensors=parts.sensors)

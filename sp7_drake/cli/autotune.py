@@ -84,6 +84,11 @@ def _check_arguments(args) -> None:
         raise ArgumentError(f"--seed must lie in [0, 2^63), got {args.seed}")
     if not 1 <= args.workers <= 64:
         raise ArgumentError(f"--workers must lie in [1, 64], got {args.workers}")
+    from sp7_drake.quick import QUICK_BUDGET, quick, say
+
+    if quick() and args.budget > QUICK_BUDGET:
+        say(f"--budget {args.budget} cut to {QUICK_BUDGET}")
+        args.budget = QUICK_BUDGET
     if args.cueing != "classical" and args.space == "full":
         raise ArgumentError("--space full is the classical MCA's 38 levers; the MPC's space is "
                             "the 18 values (each moves one weight): leave --space out")

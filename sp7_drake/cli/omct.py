@@ -32,6 +32,10 @@ def add_parser(subparsers) -> None:
                         "(default 0.01)")
     p.add_argument("--head", type=float, metavar="M", default=0.75,
                    help="the head above the seat [m] (default 0.75)")
+    p.add_argument("--frequencies", metavar="W,W,...",
+                   help="the OMCT frequencies to run [rad/s], a comma list of the twelve "
+                        "(0.1, 0.158, 0.251, 0.398, 0.631, 1, 1.585, ..., 15.85) that includes "
+                        "1 (the Sinacori points); default all twelve")
     add_cueing_options(p)
     p.add_argument("--out", type=pathlib.Path, required=True, metavar="DIR",
                    help="folder for omct.csv, omct.png, sinacori.csv and sinacori.png")
@@ -50,6 +54,30 @@ def _cueing(args, geometry):
     return load_cueing(args, perception, geometry)
 
 
+def frequencies_of(text: str | None) -> tuple[float, ...]:
+    """The OMCT frequencies [rad/s] of --frequencies: each within 1 % of one of the twelve
+    (snapped to it), 1 rad/s among them; None: all twelve."""
+    from sp7_drake.perception.omct import FREQUENCIES_RAD_S
+
+    if text is None:
+        return FREQUENCIES_RAD_S
+    chosen = set()
+    for cell in text.split(","):
+        try:
+            w = float(cell)
+        except ValueError:
+            raise ArgumentError(f"--frequencies: {cell.strip()!r} is not a number") from None
+        match = [f for f in FREQUENCIES_RAD_S if math.isfinite(w) and abs(w - f) <= 0.01 * f]
+        if not match:
+            raise ArgumentError(f"--frequencies: {cell.strip()} rad/s is not an OMCT frequency "
+                                "(" + ", ".join(f"{f:.3g}" for f in FREQUENCIES_RAD_S) + ")")
+        chosen.add(match[0])
+    if 1.0 not in chosen:
+        raise ArgumentError("--frequencies must include 1 (rad/s): the Sinacori points are "
+                            "taken there")
+    return tuple(sorted(chosen))
+
+
 def run(args) -> int:
     from sp7_drake.mca.loading import load_mca_params
     from sp7_drake.mca.params import ClassicalMcaParams
@@ -58,6 +86,7 @@ def run(args) -> int:
     from sp7_drake.perception.omct_report import write_omct_report
 
     check_output_folder(args.out, "omct", args.force)
+    frequencies = frequencies_of(args.frequencies)
     amplitudes = dict(DEFAULT_AMPLITUDES)
     if args.angle_deg is not None:
         if not (math.isfinite(args.angle_deg) and 0.0 < args.angle_deg <= 30.0):
@@ -73,7 +102,14 @@ def run(args) -> int:
     params = load_mca_params(args.params) if args.params is not None else ClassicalMcaParams()
     geometry = geometry_of(args.geometry)
     cueing = _cueing(args, geometry)
-    rows = run_omct(params, geometry.seat_height_m + args.head, amplitudes, cueing=cueing)
+    from sp7_drake.perception.omct import SETTLE_S
+    from sp7_drake.quick import QUICK_SETTLE_S, quick, say
+
+    settle_s = QUICK_SETTLE_S if quick() else SETTLE_S
+    if quick():
+        say(f"the OMCT settles {QUICK_SETTLE_S:g} s instead of {SETTLE_S:g} s")
+    rows = run_omct(params, geometry.seat_height_m + args.head, amplitudes, cueing=cueing,
+                    frequencies=frequencies, settle_s=settle_s)
     title = f"OMCT: {args.params or 'shipped MCA'}" + ("" if cueing is None else
                                                         f", {args.cueing}")
     with staged_output(args.out, "omct") as stage:

@@ -94,12 +94,17 @@ def _export_files(path: pathlib.Path, folder: pathlib.Path) -> list[pathlib.Path
 
 
 def _phyphox_columns(path: pathlib.Path, files: list[pathlib.Path]):
-    accel = gyro = None
+    """(accelerometer (file, columns, specific force?), gyroscope (file, columns, scale) or
+    None). The raw accelerometer (with g) is preferred to the linear acceleration when the
+    export has both: it is the specific force itself, nothing to integrate."""
+    with_g = linear = gyro = None
     for file in files:
         header = set(_header(file))
-        for names, specific in ((PHYPHOX_LINEAR, False), (PHYPHOX_WITH_G, True)):
-            if accel is None and set(names) <= header and PHYPHOX_TIME in header:
-                accel = (file, names, specific)
+        if PHYPHOX_TIME in header:
+            if with_g is None and set(PHYPHOX_WITH_G) <= header:
+                with_g = (file, PHYPHOX_WITH_G, True)
+            if linear is None and set(PHYPHOX_LINEAR) <= header:
+                linear = (file, PHYPHOX_LINEAR, False)
         for unit, gyro_names in PHYPHOX_GYRO.items():
             if gyro is None and set(gyro_names) <= header and PHYPHOX_TIME in header:
                 gyro = (file, gyro_names, PHYPHOX_GYRO_UNITS[unit])
@@ -109,6 +114,7 @@ def _phyphox_columns(path: pathlib.Path, files: list[pathlib.Path]):
             raise MotionInputError(file, 1, f"gyroscope columns in a unit this reader does not "
                                    f"know: {', '.join(map(repr, other))} (it reads "
                                    f"{' or '.join(PHYPHOX_GYRO_UNITS)})")
+    accel = with_g or linear
     if accel is None:
         raise MotionInputError(path, None, "no phyphox accelerometer data: expected the "
                                f"columns {PHYPHOX_TIME!r} and {PHYPHOX_LINEAR[0]!r} ... "

@@ -1,7 +1,7 @@
 """Axis mapping of the SP7 lab's X-Plane recordings to the vehicle frame V.
 
 Format ("xplane-sp7"): CSV columns ``t_s, ax, ay, az, vroll, vpitch, vyaw``
-(see ``tests/data/README.md``). Units and axes are not stated at the origin;
+(see ``examples/README.md``). Units and axes are not stated at the origin;
 this module fixes them from the data, as follows.
 
 Chosen mapping
@@ -29,7 +29,7 @@ Chosen mapping
 * The first row (all zeros, 1.34 s before the second) is kept: it is the
   parked aircraft at the recording's start, and dropping it would move t0.
 
-Evidence (test 3, ``tests/data/xplane_test3_sp7.csv``)
+Evidence (test 3, ``examples/xplane_flight.csv``)
 -------------------------------------------------------
 1. Take-off roll, t = 93..102 s: (ax, ay, az) = (+2.23, +0.01, +0.63) m/s^2 on
    average, |vyaw| < 3.6 deg/s. ``ax`` cannot be a body lateral axis (2.2

@@ -79,10 +79,12 @@ SETTLE_S = 60.0  # transient left out before the fit [s], at least two periods
 PERIODS = 2      # whole periods fitted
 
 
-def test_motion(test: OmctTest, w: float, amplitude: float, fs: float) -> tuple[np.ndarray, int]:
-    """(K, 6) vehicle motion of one test at w [rad/s] and the first sample of the fit."""
+def test_motion(test: OmctTest, w: float, amplitude: float, fs: float,
+                settle_s: float = SETTLE_S) -> tuple[np.ndarray, int]:
+    """(K, 6) vehicle motion of one test at w [rad/s] and the first sample of the fit, after
+    settle_s [s] (at least two periods) of transient."""
     period = 2 * np.pi / w
-    settle = max(SETTLE_S, 2 * period)
+    settle = max(settle_s, 2 * period)
     samples = int(np.ceil((settle + PERIODS * period) * fs))
     t = np.arange(samples) / fs
     motion = rest_motion(samples)
@@ -125,7 +127,8 @@ def amplitude_at(amplitudes: dict, kind: str, index: int) -> float:
 
 def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
              amplitudes: dict | None = None, tests: tuple[OmctTest, ...] = TESTS,
-             cueing=None, frequencies: tuple[float, ...] = FREQUENCIES_RAD_S) -> list[dict]:
+             cueing=None, frequencies: tuple[float, ...] = FREQUENCIES_RAD_S,
+             settle_s: float = SETTLE_S) -> list[dict]:
     """Every test at every frequency through the MCA (the batch path, which equals the
     Diagram; the twelve frequencies of a test run as twelve instances at once), with the
     linear prediction beside each point: rows {test, input, output, frequency_rad_s,
@@ -138,7 +141,8 @@ def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
     fs = params.sample_rate_hz
     rows = []
     for test in tests:
-        runs = [test_motion(test, w, amplitude_at(amplitudes, test.input_kind, i), fs)
+        runs = [test_motion(test, w, amplitude_at(amplitudes, test.input_kind, i), fs,
+                            settle_s)
                 for i, w in zip(_indices(frequencies), frequencies)]
         if cueing is None:
             longest = max(len(m) for m, _ in runs)

@@ -1,0 +1,29 @@
+"""``SP7_QUICK=1``: the documented long commands in a short form, for smoke runs of their
+command lines (the test that runs every command block of README.md sets it).
+
+Only two commands are affected, and each says so on stderr when it applies:
+``sp7 omct`` settles QUICK_SETTLE_S instead of 60 s before its fit (figures of a transient,
+not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET evaluations.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+ENVIRONMENT_VARIABLE = "SP7_QUICK"
+QUICK_SETTLE_S = 10.0
+"""The OMCT's transient left out before its fit under SP7_QUICK [s] (60 s otherwise)."""
+QUICK_BUDGET = 6
+"""The most evaluations `sp7 autotune` makes under SP7_QUICK."""
+
+
+def quick() -> bool:
+    """True when SP7_QUICK=1 is set."""
+    return os.environ.get(ENVIRONMENT_VARIABLE, "") == "1"
+
+
+def say(what: str) -> None:
+    """Tell the user a figure comes from the short form."""
+    print(f"note: {ENVIRONMENT_VARIABLE}=1: {what} (a smoke run: not the real figures)",
+          file=sys.stderr, flush=True)
