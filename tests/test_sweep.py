@@ -190,3 +190,16 @@ def test_an_unreachable_scheduler_is_refused_naming_the_address(tmp_path):
     result = sp7("sweep", sweep, "--out", tmp_path / "out", "--scheduler", address)
     assert result.returncode == 2 and address in result.stderr, result.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_the_sweep_file_in_the_help_loads_as_copied(tmp_path):
+    """The example of `sp7 sweep --help`, copied from its YAML lines, is a valid sweep."""
+    from sp7_drake.cli.sweep import EPILOG
+    from sp7_drake.sweep.spec import case_count, load_sweep
+
+    lines = EPILOG.split("a sweep file (YAML)")[1].splitlines()[1:]
+    example = [line[2:] for line in lines[:lines.index(next(l for l in lines
+                                                            if l.startswith("  other")))]]
+    path = tmp_path / "sweep.yaml"
+    path.write_text("\n".join(example) + "\n")
+    assert case_count(load_sweep(path)) == 12

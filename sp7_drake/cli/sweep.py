@@ -15,17 +15,17 @@ from sp7_drake.cli.errors import ArgumentError
 from sp7_drake.cli.motion_input import add_motion_options
 
 EPILOG = """\
-a sweep file (YAML):
+a sweep file (YAML), e.g. (copy it as it is; 3 x 2 x 2 = 12 twin runs of 4 s each):
   design: grid                  # grid: every combination; random: `samples` draws (seed)
-  run: mca                      # mca: one `sp7 mca` per case; twin: one full twin run
-  motions: [braking, lane_change]   # built-in scenarios or motion files (beside the file)
-  duration_s: 0                 # cut each motion [s] (0: whole); tail_s: 3 rest after it
+  run: twin                     # twin: one full twin run per case; mca: one `sp7 mca`
+  motions: [braking]            # built-in scenarios or motion files (beside the file)
+  duration_s: 4                 # cut each motion [s] (0: whole); tail_s: 3 rest after it
   factors:
     - {field: abstraction.surge.intensity, values: [25, 50, 75]}
-    - {field: "mca.translational.surge.highpass_poles_rad_s[2]", values: [0.5, 1.0]}
-    - {field: plant.time_step_s, values: [0.001, 0.002]}      # run: twin only
-    - {field: plant.loop_model, choices: [massless_rods, rods]}
-    - {field: seed, values: [0, 1, 2]}                        # the sensors' noise
+    - {field: plant.time_step_s, values: [0.001, 0.002]}      # plant.*: run: twin only
+    - {field: seed, values: [0, 1]}                           # the sensors' noise
+  other fields: "mca.translational.surge.highpass_poles_rad_s[2]" (any MCA parameter),
+  plant.loop_model with choices: [massless_rods, rods]
   (random: range: [low, high] instead of values)
 
 writes into --out: cases/<id>.json per case as it finishes (a rerun skips the finished ones and
