@@ -60,7 +60,7 @@ def test_the_logger_csv_is_read_by_its_logging_xml(tmp_path):
                                atol=1e-3)                      # in V: x forward, z up
     np.testing.assert_allclose(rec.rates[:, 2], -0.1)         # yawing right
     notes = " ".join(rec.notes)
-    assert "Acceleration_X = /accelerations/pilot/x-accel-fps_sec" in notes
+    assert "Acceleration_X (/accelerations/pilot/x-accel-fps_sec)" in notes
     assert "Flaps (not known)" in notes and "Speedbrake (not known)" in notes
     assert "repeating" in notes
 

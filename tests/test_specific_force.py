@@ -9,6 +9,7 @@ import pytest
 
 from sp7_drake.mca.batch import run_batch
 from sp7_drake.mca.params import ClassicalMcaParams
+from sp7_drake.motion.attitude import LEVEL_TIME_CONSTANT_S
 from sp7_drake.motion.readers import read_native_csv
 from sp7_drake.motion.signal import rest_motion
 from sp7_drake.units import STANDARD_GRAVITY as G
@@ -95,8 +96,9 @@ def test_at_rest_the_platform_stays_at_neutral():
 
 
 def test_kinematic_native_csv_is_converted_with_the_integrated_attitude(tmp_path):
-    """t,ax,ay,az,wx,wy,wz: at rest it reads (0, 0, g); after pitching nose down by 0.1 rad
-    (pitch rate 0.1 rad/s for 1 s) and stopping, gravity's share shows along x."""
+    """t,ax,ay,az,wx,wy,wz: at rest it reads (0, 0, g); after pitching nose down (pitch rate
+    0.1 rad/s for 1 s) and stopping, gravity's share shows along x, with the tilt the
+    level-referenced attitude keeps: d(theta)/dt = w - theta / tau (small angles)."""
     t = np.arange(0, 3.0, 0.01)
     wy = np.where((t >= 1.0) & (t < 2.0), 0.1, 0.0)
     rows = ["t,ax,ay,az,wx,wy,wz"] + [f"{float(ti)!r},0,0,0,0,{float(w)!r},0"
@@ -105,8 +107,10 @@ def test_kinematic_native_csv_is_converted_with_the_integrated_attitude(tmp_path
     path.write_text("\n".join(rows) + "\n")
     raw = read_native_csv(path)
     np.testing.assert_allclose(raw.values[0, :3], [0.0, 0.0, G], atol=1e-12)
-    np.testing.assert_allclose(raw.values[-1, :3], [-G * math.sin(0.1), 0.0, G * math.cos(0.1)],
-                               atol=2e-3)
+    tau = LEVEL_TIME_CONSTANT_S
+    theta = 0.1 * tau * (1.0 - math.exp(-1.0 / tau)) * math.exp(-0.99 / tau)  # 1 s, then 0.99 s
+    np.testing.assert_allclose(raw.values[-1, :3],
+                               [-G * math.sin(theta), 0.0, G * math.cos(theta)], atol=2e-3)
     specific = tmp_path / "specific.csv"
     specific.write_text("t,fx,fy,fz,wx,wy,wz\n0,0,0,9.80665,0,0,0\n1,-1,0,9.80665,0,0,0\n")
     np.testing.assert_array_equal(read_native_csv(specific).values[:, 0], [0.0, -1.0])

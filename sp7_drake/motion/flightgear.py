@@ -171,7 +171,8 @@ def read_flightgear(path: str | os.PathLike, options: ReadOptions) -> Recording:
     frd = dataclasses.replace(options, frame="frd", rates="body" if body else "euler",
                               mount=None)
     return vehicle_recording(path, t, table.lines, force, True, rates, attitude, frd,
-                             (f"FlightGear protocol {protocol_path}: "
+                             columns=[f"{n} (field {protocol.index(n) + 1})" for n in wanted],
+                             notes=(f"FlightGear protocol {protocol_path}: "
                               + ("body rates p, q, r" if body else
                                  "Euler-angle rates converted to body rates"),))
 
@@ -251,10 +252,11 @@ def _read_logging_csv(path, options: ReadOptions, header: list[str]) -> Recordin
         if attitude_nodes else None
     frd = dataclasses.replace(options, frame="frd", rates="body" if body else "euler",
                               mount=None)
-    said = [f"FlightGear logging CSV, columns mapped by {source}: "
-            + ", ".join(f"{column_of[n]} = {n}" for n in wanted)]
+    said = [f"FlightGear logging CSV, columns mapped by {source}"]
     if unknown or empty:
         said.append("ignored: " + ", ".join([*(f"{u} (not known)" for u in unknown),
                                              *(f"{e} (empty)" for e in empty)]))
     return vehicle_recording(path, table.numbers["Time"], table.lines, force, True, rates,
-                             attitude, frd, tuple(said))
+                             attitude, frd, tuple(said), columns=["Time", *(
+                                 column_of[n] if column_of[n] == n else f"{column_of[n]} ({n})"
+                                 for n in wanted)])

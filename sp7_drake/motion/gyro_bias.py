@@ -39,7 +39,8 @@ def still_windows(t: np.ndarray, acceleration: np.ndarray, rates: np.ndarray,
     t = np.asarray(t, float)
     level = STANDARD_GRAVITY if specific_force else 0.0
     mask = np.zeros(len(t), dtype=bool)
-    edges = np.arange(t[0], t[-1], STILL_WINDOW_S)
+    # only the windows that hold samples: a file's span may be far longer than its samples
+    edges = t[0] + STILL_WINDOW_S * np.unique(np.floor((t - t[0]) / STILL_WINDOW_S))
     starts = np.searchsorted(t, edges)
     ends = np.searchsorted(t, edges + STILL_WINDOW_S)
     steady, directions = [], []
@@ -77,7 +78,7 @@ def gyro_bias(t, acceleration, rates, specific_force: bool):
     seconds = float(mask.sum() * dt)
     if seconds < MIN_STILL_S:
         return None, seconds
-    window = np.floor((t - t[0]) / STILL_WINDOW_S).astype(int)
+    window = np.floor((t - t[0]) / STILL_WINDOW_S)
     means = np.array([rates[mask & (window == w)].mean(axis=0)
                       for w in np.unique(window[mask])])
     if np.any(means.max(axis=0) - means.min(axis=0) > CONSISTENCY):

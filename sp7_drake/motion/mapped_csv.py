@@ -50,4 +50,4 @@ def read_mapped_csv(path: str | os.PathLike, options: ReadOptions) -> Recording:
         attitude = np.column_stack([n[columns["roll"]], n[columns["pitch"]], yaw]) \
             * ANGLE_UNITS[units.angle]
     return vehicle_recording(path, t, table.lines, accel, specific_force, rates, attitude,
-                             options)
+                             options, columns=tuple(f"{k}={c}" for k, c in columns.items()))

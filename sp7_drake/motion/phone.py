@@ -175,8 +175,11 @@ def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],
     mounted = _phone_mount(options)
     if specific:
         notes += mount_check(np.mean(accel, axis=0), mounted.mount, "specific force")
+    took = [f"{PHYPHOX_TIME}, {names[0]} .. z ({accel_file.name})"]
+    if gyro_file is not None:
+        took.append(f"{gyro_names[0]} .. z ({gyro_file.name})")
     return vehicle_recording(path, t, lines, accel, specific, rates, None, mounted,
-                             tuple(notes))
+                             tuple(notes), columns=took)
 
 
 def _phone_mount(options: ReadOptions) -> ReadOptions:
@@ -248,5 +251,7 @@ def read_sensorlog(path: str | os.PathLike, options: ReadOptions) -> Recording:
         notes.append("no motionGravity columns: the attitude is integrated from the rates "
                      "(a gyroscope bias drifts it)")
     return vehicle_recording(path, t, table.lines, accel, specific, rates, None, mounted,
-                             tuple(notes))
+                             tuple(notes), columns=[time, f"{accel_names[0]} .. Z",
+                                                    f"{rate_names[0]} .. Z"] +
+                             ([f"{gravity[0]} .. Z"] if gravity else []))
 

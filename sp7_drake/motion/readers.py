@@ -65,7 +65,7 @@ from sp7_drake.motion.mapped_csv import read_mapped_csv
 from sp7_drake.motion.options import ReadOptions
 from sp7_drake.motion.phone import read_phyphox, read_sensorlog
 from sp7_drake.motion.recording import (
-    Recording, check_bounds, from_first_sample, to_raw_motion)
+    Recording, check_bounds, from_first_sample, to_raw_motion, with_reading_summary)
 from sp7_drake.motion.xplane import XPLANE_SP7_COLUMNS, xplane_sp7_to_vehicle
 from sp7_drake.motion.xplane_data import read_xplane_data
 
@@ -89,7 +89,7 @@ def read_native_recording(path: str | os.PathLike) -> Recording:
              f"reads {','.join(columns)})",) if table.ignored else ()
     return Recording(t=data[:, 0], acceleration=data[:, 1:4], specific_force=not kinematic,
                      rates=data[:, 4:7], source=os.fspath(path),
-                     notes=notes + ((repeat_note,) if repeat_note else ()))
+                     notes=notes + ((repeat_note,) if repeat_note else ()), columns=columns)
 
 
 def _without_repeated_rows(path, table):
@@ -144,7 +144,11 @@ XPLANE_MAX_RATE_DEG_S = 36000.0
 
 def _recording_of(raw: RawMotion) -> Recording:
     return Recording(t=raw.t, acceleration=raw.values[:, :3], specific_force=True,
-                     rates=raw.values[:, 3:], source=raw.source, notes=raw.notes)
+                     rates=raw.values[:, 3:], source=raw.source, notes=(
+                         "the X-Plane acceleration rotated into the vehicle with the attitude "
+                         "integrated from its rates (the heading fitted to the velocity), "
+                         "gravity added", *raw.notes),
+                     columns=XPLANE_SP7_COLUMNS)
 
 
 READERS: dict[str, Callable[[str | os.PathLike, ReadOptions], Recording]] = {
@@ -175,7 +179,7 @@ def read_recording(path: str | os.PathLike, fmt: str = "native",
         reader = READERS[fmt]
     except (KeyError, TypeError):
         raise ValueError(f"unknown motion format {fmt!r}; known formats: {', '.join(READERS)}") from None
-    return from_first_sample(reader(path, options or ReadOptions()))
+    return with_reading_summary(from_first_sample(reader(path, options or ReadOptions())), fmt)
 
 
 def read_motion(path: str | os.PathLike, fmt: str = "native",

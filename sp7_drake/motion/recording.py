@@ -12,10 +12,11 @@ y left, z up) and Drake's RollPitchYaw R_WV = Rz(yaw) Ry(pitch) Rx(roll) of V in
 * Euler-angle rates -> body rates with the attitude (``body_rates_from_rpy_rates``).
 * Specific force is passed on as it is (the MCA works on it, as the thesis's does).
 * Kinematic acceleration -> specific force: ``f_V = a_V - R_WV^T (0, 0, -g)``. The attitude
-  is the file's when it has one; otherwise it is integrated from the body rates starting
-  level (a kinematic acceleration does not tell the initial tilt: a recording that starts on
-  a slope should carry its attitude or be given as specific force). The heading does not
-  matter.
+  is the file's when it has one; otherwise it is integrated from the body rates with its tilt
+  pulled to level (``level_referenced_attitude``, time constant 20 s: a gyroscope bias b
+  tilts it by at most b * 20 s, said in a warning; a kinematic acceleration tells no tilt,
+  so a recording on long slopes should carry its attitude or be given as specific force).
+  The heading does not matter.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import numpy as np
 
 from sp7_drake.frames import rpy_matrices
 from sp7_drake.input_errors import MotionInputError
-from sp7_drake.motion.attitude import integrate_body_rates
+from sp7_drake.motion.attitude import integrate_body_rates, level_referenced_attitude
 from sp7_drake.motion.options import (AUTO_MOUNT, OptionError, ReadOptions, frd_to_flu_angles,
                                       frd_to_flu_vectors, mount_rotation)
 from sp7_drake.motion.signal import RawMotion
@@ -63,6 +64,7 @@ class Recording:
         attitude: (K, 3) roll, pitch, yaw [rad] (Drake RollPitchYaw of V), or None.
         source: the file, for messages.
         notes: what the reader assumed or converted, in words (shown to the user once).
+        columns: the file's columns (or fields) the reader took, in words.
     """
 
     t: np.ndarray
@@ -73,6 +75,7 @@ class Recording:
     attitude: np.ndarray | None = None
     source: str = ""
     notes: tuple[str, ...] = ()
+    columns: tuple[str, ...] = ()
 
 
 def from_first_sample(rec: Recording) -> Recording:
@@ -110,25 +113,27 @@ def gravity_in_body(rotations: np.ndarray) -> np.ndarray:
 
 
 def attitude_rotations(rec: Recording, body_rates: np.ndarray) -> np.ndarray:
-    """(K, 3, 3) R_WV: from the file's attitude, or integrated from the body rates starting
-    at the tilt of the first INITIAL_TILT_WINDOW_S of specific force (level for a kinematic
-    acceleration, which does not tell the tilt)."""
+    """(K, 3, 3) R_WV: from the file's attitude; for a specific force (plots and checks
+    only: the MCA takes it as it is) integrated from the body rates starting at the tilt of
+    its first INITIAL_TILT_WINDOW_S; for a kinematic acceleration, which tells no tilt,
+    from the rates with the tilt pulled to level (level_referenced_attitude: a gyroscope
+    bias cannot drift it by more than bias * 20 s)."""
     if rec.attitude is not None:
         return rpy_matrices(rec.attitude)
-    roll = pitch = 0.0
-    if rec.specific_force:
-        start = rec.t <= rec.t[0] + INITIAL_TILT_WINDOW_S
-        roll, pitch = tilt_from_specific_force(np.mean(rec.acceleration[start], axis=0))
+    if not rec.specific_force:
+        return level_referenced_attitude(rec.t, body_rates)
+    start = rec.t <= rec.t[0] + INITIAL_TILT_WINDOW_S
+    roll, pitch = tilt_from_specific_force(np.mean(rec.acceleration[start], axis=0))
     initial = rpy_matrices(np.array([[roll, pitch, 0.0]]))[0]
     return initial @ integrate_body_rates(rec.t, body_rates)
 
 
 def specific_force_of(t: np.ndarray, acceleration: np.ndarray, rates: np.ndarray) -> np.ndarray:
     """(K, 3) specific force in V [m/s^2] of a kinematic acceleration (K, 3) in V, with the
-    attitude integrated from the body rates (K, 3) [rad/s] from a level start."""
-    rec = Recording(t=np.asarray(t, dtype=float), acceleration=np.asarray(acceleration, dtype=float),
-                    specific_force=False, rates=np.asarray(rates, dtype=float))
-    return rec.acceleration - gravity_in_body(attitude_rotations(rec, rec.rates))
+    attitude integrated exactly from the body rates (K, 3) [rad/s] from a level start: for
+    synthetic motion, whose rates have no bias (a recording goes through to_raw_motion)."""
+    rotations = integrate_body_rates(np.asarray(t, dtype=float), np.asarray(rates, dtype=float))
+    return np.asarray(acceleration, dtype=float) - gravity_in_body(rotations)
 
 
 def check_bounds(path, lines: np.ndarray, accel: np.ndarray, rates: np.ndarray,
@@ -151,13 +156,14 @@ def check_bounds(path, lines: np.ndarray, accel: np.ndarray, rates: np.ndarray,
 
 def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
                       specific_force: bool, rates: np.ndarray, attitude: np.ndarray | None,
-                      options: ReadOptions, notes: tuple[str, ...] = ()) -> Recording:
+                      options: ReadOptions, notes: tuple[str, ...] = (),
+                      columns: tuple[str, ...] = ()) -> Recording:
     """The Recording of a reader's columns: frame, mount and Euler-rate handling common to
     every reader that is not native: inputs in the
     file's units already converted to SI, in the file's frame. Refuses (at its line) a time
     that does not increase and a value beyond any vehicle's motion."""
-    columns = [accel, rates] + ([attitude] if attitude is not None else [])
-    keep, note = repeated_rows(path, t, np.hstack(columns), lines)
+    values = [accel, rates] + ([attitude] if attitude is not None else [])
+    keep, note = repeated_rows(path, t, np.hstack(values), lines)
     if note is not None:
         t, lines, accel, rates = t[keep], lines[keep], accel[keep], rates[keep]
         attitude = attitude[keep] if attitude is not None else None
@@ -184,7 +190,8 @@ def vehicle_recording(path, t: np.ndarray, lines: np.ndarray, accel: np.ndarray,
             r_vd = mount_rotation(options.mount)
         accel, rates = accel @ r_vd.T, rates @ r_vd.T
     return Recording(t=t, acceleration=accel, specific_force=specific_force, rates=rates,
-                     euler_rates=euler, attitude=attitude, source=os.fspath(path), notes=notes)
+                     euler_rates=euler, attitude=attitude, source=os.fspath(path), notes=notes,
+                     columns=tuple(columns))
 
 
 def _gyro_bias(t, accel, rates, specific_force: bool, remove: bool):
@@ -253,3 +260,38 @@ def to_kinematic_motion(rec: Recording) -> RawMotion:
     if rec.specific_force:
         accel = accel + gravity_in_body(attitude_rotations(rec, rates))
     return RawMotion(t=rec.t, values=np.hstack([accel, rates]), source=rec.source)
+
+
+def with_reading_summary(rec: Recording, fmt: str) -> Recording:
+    """rec with one first note that says what was read (the columns, specific force or
+    kinematic acceleration, the attitude's source, body or Euler rates), and, when the
+    attitude has to be integrated from the rates alone, a warning with its drift bound."""
+    from sp7_drake.motion.attitude import LEVEL_TIME_CONSTANT_S, tilt_drift_bound
+    from sp7_drake.motion.gyro_bias import gyro_bias
+
+    if rec.specific_force:
+        force = "specific force as recorded (no attitude needed)"
+    elif rec.attitude is not None:
+        force = "acceleration without gravity, gravity added with the file's attitude"
+    else:
+        force = ("acceleration without gravity, gravity added with an attitude integrated "
+                 f"from the rates (its tilt pulled to level, {LEVEL_TIME_CONSTANT_S:g} s)")
+    rates = ("Euler-angle rates, converted with the file's attitude" if rec.euler_rates
+             else "body rates")
+    taken = ", ".join(rec.columns) if rec.columns else "its columns"
+    notes = [f"read ({fmt}, {rec.t.size} rows): {taken}; {force}; {rates}"]
+    if not rec.specific_force and rec.attitude is None:
+        bias, _ = gyro_bias(rec.t, rec.acceleration, body_rates_of(rec), False)
+        seen = "" if bias is None else (
+            f"; the rate read standing still, {math.degrees(float(np.max(np.abs(bias)))):.2f} "
+            f"deg/s, bounds it to {math.degrees(tilt_drift_bound(float(np.max(np.abs(bias))))):.1f}"
+            " deg")
+        notes.append(
+            "warning: the file has no gravity and no attitude, so the tilt is integrated from "
+            f"the gyroscope and pulled to level with a {LEVEL_TIME_CONSTANT_S:g} s time "
+            f"constant: a gyroscope bias of b deg/s tilts the cue by up to "
+            f"{LEVEL_TIME_CONSTANT_S:g} b deg (0.1 deg/s: "
+            f"{math.degrees(tilt_drift_bound(math.radians(0.1))):.0f} deg) and slopes held "
+            f"longer than {LEVEL_TIME_CONSTANT_S:g} s read as level{seen}; map the specific "
+            "force (with g) or the attitude if the file has them")
+    return dataclasses.replace(rec, notes=(*notes, *rec.notes))

@@ -83,5 +83,7 @@ def read_xplane_data(path: str | os.PathLike, options: ReadOptions) -> Recording
     rpy = np.column_stack([n[c] for c in attitude]) * DEG if use_attitude else None
     frd = dataclasses.replace(options, frame="frd", rates="body", mount=None)
     return vehicle_recording(path, n[time], table.lines, force_frd, True, pqr, rpy, frd,
+                             columns=[normalise(c) for c in numeric],
+                             notes=
                              ("X-Plane Data Output: g-loads as specific force "
                               "(axial forward-negative, side right-negative)",))
