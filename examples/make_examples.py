@@ -162,6 +162,39 @@ def phyphox_zip(car, rng) -> bytes:
     return buffer.getvalue()
 
 
+def sensor_logger_zip(car, rng) -> bytes:
+    """A Sensor Logger export (Android), the phone upright in a holder: TotalAcceleration
+    (with gravity), Accelerometer (without), Gravity and Gyroscope, each on its own times,
+    columns time (epoch ns), seconds_elapsed, z, y, x; and its metadata.csv."""
+    r_dv = MOUNTS["upright"].T
+    gravity_d = np.tile(r_dv @ np.array([0.0, 0.0, G]), (len(car["t"]), 1))
+    user_d = noisy(car["a"] @ r_dv.T, 0.03, rng)
+    w_d = noisy(car["w"] @ r_dv.T, 0.003, rng)
+    start_ns = 1717243200_000_000_000
+
+    def sensor(t, values):
+        ns = start_ns + np.round(t * 1e9).astype(np.int64)
+        rows = ["time,seconds_elapsed,z,y,x"] + [
+            f"{n},{s:.6f},{v[2]:.6f},{v[1]:.6f},{v[0]:.6f}" for n, s, v in zip(ns, t, values)]
+        return "\n".join(rows) + "\n"
+
+    t_gyro = car["t"][:-1] + 0.003
+    files = {
+        "TotalAcceleration.csv": sensor(car["t"], user_d + gravity_d),
+        "Accelerometer.csv": sensor(car["t"], user_d),
+        "Gravity.csv": sensor(car["t"], gravity_d),
+        "Gyroscope.csv": sensor(t_gyro, np.column_stack(
+            [np.interp(t_gyro, car["t"], w_d[:, j]) for j in range(3)])),
+        "metadata.csv": "version,device name,recording time,platform\n"
+                        "3,example,2024-06-01_12-00-00,android\n",
+    }
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, text in files.items():
+            z.writestr(zipfile.ZipInfo(name, ZIP_TIME), text)
+    return buffer.getvalue()
+
+
 def sensorlog_csv(car, rng) -> str:
     """A SensorLog (iOS) export, the phone upright in a dashboard holder: Core Motion's user
     acceleration and gravity (-a/g and gravity pointing down, in g), rotation rate [rad/s]."""
@@ -339,6 +372,7 @@ def example_files() -> dict[str, bytes]:
     }
     files = {name: text.encode() for name, text in texts.items()}
     files["phyphox_drive.zip"] = phyphox_zip(car, rng)
+    files["sensor_logger_drive.zip"] = sensor_logger_zip(car, rng)
     files["my_mca.yaml"] = tuned_mca_params()
     return files
 

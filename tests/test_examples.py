@@ -39,7 +39,8 @@ def test_the_shipped_examples_are_what_the_generator_writes():
 CAR = [("drive.csv", ""),
        ("imu.csv", "--columns examples/imu_mapping.yaml"),
        ("phyphox_drive.zip", "--format phyphox"),
-       ("sensorlog_drive.csv", "--format sensorlog --mount upright")]
+       ("sensorlog_drive.csv", "--format sensorlog --mount upright"),
+       ("sensor_logger_drive.zip", "--format sensor-logger --mount upright")]
 AIRCRAFT = [("flight_log.csv", "--columns t=time,fx=fx,fy=fy,fz=fz,wx=droll,wy=dpitch,wz=dyaw,"
                                "roll=roll,pitch=pitch,yaw=hdg --units acceleration=ft/s^2,"
                                "rate=deg/s,angle=deg --frame frd --rates euler"),

@@ -25,6 +25,8 @@ formats (--format; with --columns the default is csv):
   csv          any CSV (or ; tab | separated) through --columns, --units, --frame, --rates
   phyphox      a phyphox export (CSV, zip or folder): acceleration with or without g, gyroscope
   sensorlog    a SensorLog (iOS Core Motion) CSV: user acceleration, rotation rate
+  sensor-logger  a Sensor Logger export (zip or folder, one CSV per sensor): total or user
+               acceleration (+ gravity), gyroscope
   flightgear   a FlightGear generic-protocol log (fields from --protocol FILE.xml; default the
                shipped sp7_drake/data/flightgear_sp7_motion.xml)
   xplane-data  X-Plane's Data Output file (Data.txt: data sets 4, 16 and 17)
@@ -100,6 +102,10 @@ def check_motion_arguments(args, has_file: bool = True) -> None:
         raise ArgumentError(f"--end ({args.end} s) must be after --start ({args.start} s)")
 
 
+DEVICE_FORMATS = ("csv", "phyphox", "sensorlog", "sensor-logger")
+"""The formats of a device's own axes: --mount and --gyro-bias apply to them."""
+
+
 def read_options(args):
     """The ReadOptions and format that the arguments ask for."""
     from sp7_drake.config import load_typed
@@ -134,13 +140,13 @@ def read_options(args):
         raise ArgumentError("--format csv needs --columns (which column is which quantity)")
     if args.protocol is not None and fmt != "flightgear":
         raise ArgumentError("--protocol belongs to --format flightgear")
-    if args.mount is not None and fmt not in ("csv", "phyphox", "sensorlog"):
-        raise ArgumentError(f"--mount applies to device recordings (csv, phyphox, sensorlog), "
+    if args.mount is not None and fmt not in DEVICE_FORMATS:
+        raise ArgumentError(f"--mount applies to device recordings ({', '.join(DEVICE_FORMATS)}), "
                             f"not to --format {fmt}")
     gyro_bias = getattr(args, "gyro_bias", None)
-    if gyro_bias is not None and fmt not in ("csv", "phyphox", "sensorlog"):
-        raise ArgumentError("--gyro-bias applies to device recordings (csv, phyphox, "
-                            f"sensorlog), not --format {fmt}")
+    if gyro_bias is not None and fmt not in DEVICE_FORMATS:
+        raise ArgumentError(f"--gyro-bias applies to device recordings "
+                            f"({', '.join(DEVICE_FORMATS)}), not --format {fmt}")
     return fmt, ReadOptions(protocol=args.protocol, gyro_bias=gyro_bias, **mapped)
 
 

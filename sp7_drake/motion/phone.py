@@ -71,7 +71,7 @@ def _header(path: pathlib.Path) -> list[str]:
     return header_cells(path)[0]
 
 
-def _export_files(path: pathlib.Path, folder: pathlib.Path) -> list[pathlib.Path]:
+def export_files(path: pathlib.Path, folder: pathlib.Path) -> list[pathlib.Path]:
     """The CSV files of a phyphox export: the file itself, a folder's, or a zip's (extracted
     into folder)."""
     if path.is_dir():
@@ -126,7 +126,7 @@ def read_phyphox(path: str | os.PathLike, options: ReadOptions) -> Recording:
     """Read a phyphox export (CSV, zip or folder) into a Recording in V."""
     path = pathlib.Path(path)
     with tempfile.TemporaryDirectory() as folder:
-        files = _export_files(path, pathlib.Path(folder))
+        files = export_files(path, pathlib.Path(folder))
         try:
             return _read_phyphox_files(path, files, options)
         except MotionInputError as e:

@@ -31,7 +31,9 @@ Formats (``read_motion(path, fmt)``):
     ``--frame``, ``--rates``, ``--mount``; ``sp7_drake.motion.options``).
 
 ``"phyphox"``, ``"sensorlog"`` (``sp7_drake.motion.phone``)
-    Phone IMU apps: a phyphox export (CSV, zip or folder), a SensorLog (iOS Core Motion) CSV.
+    Phone IMU apps: a phyphox export (CSV, zip or folder), a SensorLog (iOS Core Motion) CSV,
+    a Sensor Logger export (``"sensor-logger"``: one CSV per sensor, zip or folder;
+    ``sp7_drake.motion.sensor_logger``).
 
 ``"flightgear"`` (``sp7_drake.motion.flightgear``)
     A FlightGear generic-protocol log, its fields defined by a protocol XML.
@@ -64,6 +66,7 @@ from sp7_drake.motion.flightgear import read_flightgear
 from sp7_drake.motion.mapped_csv import read_mapped_csv
 from sp7_drake.motion.options import ReadOptions
 from sp7_drake.motion.phone import read_phyphox, read_sensorlog
+from sp7_drake.motion.sensor_logger import read_sensor_logger
 from sp7_drake.motion.recording import (
     Recording, check_bounds, from_first_sample, to_raw_motion, with_reading_summary)
 from sp7_drake.motion.xplane import XPLANE_SP7_COLUMNS, xplane_sp7_to_vehicle
@@ -157,6 +160,7 @@ READERS: dict[str, Callable[[str | os.PathLike, ReadOptions], Recording]] = {
     "csv": read_mapped_csv,
     "phyphox": read_phyphox,
     "sensorlog": read_sensorlog,
+    "sensor-logger": read_sensor_logger,
     "flightgear": read_flightgear,
     "xplane-data": read_xplane_data,
 }
