@@ -24,7 +24,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	@echo "== test: the whole suite on every core (pytest-xdist; ~8 min on 2 cores)"
-	$(BIN)/python -m pytest -p no:cacheprovider -n auto
+	$(BIN)/python -m pytest -p no:cacheprovider -n auto --dist worksteal
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_mca.py

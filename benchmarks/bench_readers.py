@@ -3,7 +3,8 @@ generated one-hour 100 Hz phone-style log through the column mapping (360 000 ro
 
     .venv/bin/python benchmarks/bench_readers.py
 
-Prints the best of three reads per file and the rows read per second.
+Prints the best of three reads per file and the rows read per second, and beside the mapped
+read numpy.loadtxt of the same file in the same run (the ratio travels between machines).
 """
 
 import pathlib
@@ -48,6 +49,9 @@ def main() -> None:
             units=parse_units("time=ms,acceleration=g"))
         seconds = best_of(3, lambda: read_motion(log, "csv", options))
         print(f"csv mapping {rows} rows: {seconds:7.2f} s  ({rows / seconds:,.0f} rows/s)")
+        raw = best_of(3, lambda: np.loadtxt(log, delimiter=",", skiprows=1))
+        print(f"same run, numpy.loadtxt of the same file (parsing alone, no checks): "
+              f"{raw:.2f} s; the reader takes {seconds / raw:.2f}x its time")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@ command lines (the test that runs every command block of README.md sets it).
 
 Only two commands are affected, and each says so on stderr when it applies:
 ``sp7 omct`` settles QUICK_SETTLE_S instead of 60 s before its fit (figures of a transient,
-not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET evaluations.
+not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET evaluations (population QUICK_POPULATION)
+and judges its result held out on one motion (without --holdout).
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ QUICK_SETTLE_S = 10.0
 """The OMCT's transient left out before its fit under SP7_QUICK [s] (60 s otherwise)."""
 QUICK_BUDGET = 6
 """The most evaluations `sp7 autotune` makes under SP7_QUICK."""
+QUICK_POPULATION = 3
+"""Its CMA-ES population then (two generations)."""
 
 
 def quick() -> bool:

@@ -140,3 +140,12 @@ def prescribed_pose(draw) -> np.ndarray:
     """A task pose (x, y, z, roll, pitch, yaw) inside the prescribed box (Table 2.1)."""
     return np.array([draw(st.floats(lo, hi)) for lo, hi in
                      zip(PRESCRIBED_LOWER, PRESCRIBED_UPPER)])
+
+
+SLOW_FIRST = ("test_readme_commands.py", "test_script_smoke.py", "test_analyses.py")
+"""Test files whose tests take the longest: run first, so that the suite's workers finish
+together instead of one working through them alone at the end."""
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda item: item.path.name not in SLOW_FIRST)

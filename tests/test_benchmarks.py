@@ -32,3 +32,36 @@ def test_bench_mpc_short_run_reports_both_solvers(capsys):
     assert figures["daqp_ms"] > 0 and figures["osqp_ms"] > 0
     out = capsys.readouterr().out
     assert "OSQP / DAQP" in out and "mpc-preview: step median" in out
+
+
+def test_the_cpp_replica_keeps_the_diagrams_shape_without_its_python():
+    """The reference of bench_mca: same ports, port sizes, connections and discrete-state size
+    as the MCA Diagram, no LeafSystem written in Python, and it runs."""
+    import numpy as np
+    from pydrake.systems.analysis import Simulator
+
+    from sp7_drake.benchmarking import cpp_replica, python_leaves
+    from sp7_drake.mca.params import ClassicalMcaParams
+    from sp7_drake.mca.pipeline import MakeMcaPipeline
+
+    params = ClassicalMcaParams()
+    mca = next(s for s in MakeMcaPipeline(params, np.zeros((4, 6))).diagram.GetSystems()
+               if s.get_name() == "mca")
+    replica = cpp_replica(mca, 1.0 / params.sample_rate_hz)
+
+    def sizes(system):
+        context = system.CreateDefaultContext()
+        return ([system.get_input_port(i).size() for i in range(system.num_input_ports())],
+                [system.get_output_port(i).size() for i in range(system.num_output_ports())],
+                sorted(context.get_discrete_state(i).size()
+                       for i in range(context.num_discrete_state_groups())))
+
+    assert sizes(replica) == sizes(mca)
+    assert len(python_leaves(mca)) == 5 and python_leaves(replica) == []
+    assert len(replica.connection_map()) >= len(mca.connection_map())  # + muxes inside leaves
+    context = replica.CreateDefaultContext()
+    replica.get_input_port(0).FixValue(context, np.ones(6))
+    simulator = Simulator(replica, context)
+    simulator.AdvanceTo(1.0)
+    assert all(np.all(np.isfinite(context.get_discrete_state(i).value()))
+               for i in range(context.num_discrete_state_groups()))

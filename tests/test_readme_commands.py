@@ -14,7 +14,7 @@ environment as .venv), line after line through bash, as a user pastes it; every 
   are then stopped with Ctrl-C (SIGINT), which must end them with exit 0;
 * ``make test`` is this suite itself and is not run from inside it;
 * ``SP7_QUICK=1`` is set: ``sp7 omct`` settles 10 s instead of 60 s and ``sp7 autotune``
-  stops after 6 evaluations (sp7_drake/quick.py; both say so).
+  stops after 6 evaluations judged held out on one motion (sp7_drake/quick.py; both say so).
 """
 
 from __future__ import annotations

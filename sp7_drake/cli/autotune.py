@@ -84,11 +84,11 @@ def _check_arguments(args) -> None:
         raise ArgumentError(f"--seed must lie in [0, 2^63), got {args.seed}")
     if not 1 <= args.workers <= 64:
         raise ArgumentError(f"--workers must lie in [1, 64], got {args.workers}")
-    from sp7_drake.quick import QUICK_BUDGET, quick, say
+    from sp7_drake.quick import QUICK_BUDGET, QUICK_POPULATION, quick, say
 
     if quick() and args.budget > QUICK_BUDGET:
-        say(f"--budget {args.budget} cut to {QUICK_BUDGET}")
-        args.budget = QUICK_BUDGET
+        say(f"--budget {args.budget} cut to {QUICK_BUDGET}, population {QUICK_POPULATION}")
+        args.budget, args.population = QUICK_BUDGET, QUICK_POPULATION
     if args.cueing != "classical" and args.space == "full":
         raise ArgumentError("--space full is the classical MCA's 38 levers; the MPC's space is "
                             "the 18 values (each moves one weight): leave --space out")
@@ -140,6 +140,11 @@ def run(args) -> int:
                                      if i.name not in args.scenario]
     if not holdout_names:
         raise ArgumentError("no motion left to judge the result on: give --holdout NAME|FILE")
+    from sp7_drake.quick import quick, say
+
+    if quick() and not args.holdout and len(holdout_names) > 1:
+        say(f"judged held out on {holdout_names[0]} only")
+        holdout_names = holdout_names[:1]
     holdout = judged_motions(args, holdout_names, fs, perception)
     head_m = Sp7Geometry().seat_height_m + perception.head.height_above_seat_m
     if cueing is None:
