@@ -1,7 +1,7 @@
 """``SP7_QUICK=1``: the documented long commands in a short form, for smoke runs of their
 command lines (the test that runs every command block of README.md sets it).
 
-Only two commands are affected, and each says so on stderr when it applies:
+Only these are affected, and each says so on stderr when it applies (live_rate below too):
 ``sp7 omct`` settles QUICK_SETTLE_S instead of 60 s before its fit (figures of a transient,
 not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET evaluations (population QUICK_POPULATION)
 and judges its result held out on one motion (without --holdout).
@@ -30,3 +30,12 @@ def say(what: str) -> None:
     """Tell the user a figure comes from the short form."""
     print(f"note: {ENVIRONMENT_VARIABLE}=1: {what} (a smoke run: not the real figures)",
           file=sys.stderr, flush=True)
+
+
+def live_rate() -> float:
+    """The pace of a run shown live in Meshcat: wall-clock time (1.0), or as fast as it goes
+    (0.0) under SP7_QUICK, said."""
+    if quick():
+        say("the live view runs as fast as it can, not at wall-clock pace")
+        return 0.0
+    return 1.0

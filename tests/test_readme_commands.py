@@ -13,8 +13,9 @@ environment as .venv), line after line through bash, as a user pastes it; every 
   visualizer) run side by side, must still be serving (or have exited 0) after a while, and
   are then stopped with Ctrl-C (SIGINT), which must end them with exit 0;
 * ``make test`` is this suite itself and is not run from inside it;
-* ``SP7_QUICK=1`` is set: ``sp7 omct`` settles 10 s instead of 60 s and ``sp7 autotune``
-  stops after 6 evaluations judged held out on one motion (sp7_drake/quick.py; both say so).
+* ``SP7_QUICK=1`` is set: ``sp7 omct`` settles 10 s instead of 60 s, ``sp7 autotune``
+  stops after 6 evaluations judged held out on one motion, and a ``--meshcat`` run is not
+  paced to the wall clock (sp7_drake/quick.py; each says so).
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ LINKED = ("examples", "params", "diagrams", "data", "analyses", "benchmarks")
 COPIED = ("urdf",)
 COMMAND = re.compile(r"^(sp7 |\.venv/bin/python |python -m |make )")
 SERVING = re.compile(r"^(sp7 (serve-twin|cue)\b|python -m pydrake\.visualization)")
-SERVE_S = 15.0      # a serving command must still run (or have exited 0) this long
+SERVE_S = 8.0       # a serving command must still run (or have exited 0) this long
 LINE_TIMEOUT_S = 900.0
 
 

@@ -153,8 +153,10 @@ def run_mca_job(params, motion, tail_s: float, duration_s: float | None,
     values = np.vstack([motion.values, rest_motion(int(round(tail_s * fs)))])
     if duration_s is not None:
         values = values[:int(round(duration_s * fs))]
+    from sp7_drake.quick import live_rate
+
     run = simulate_mca(params, values, t0=float(motion.t[0]), meshcat=meshcat,
-                       realtime_rate=1.0 if meshcat is not None else 0.0, on_sample=tuner,
+                       realtime_rate=live_rate() if meshcat is not None else 0.0, on_sample=tuner,
                        cueing=cueing)
     extra = {"input_gaps": gap_summary(motion), "cueing": run.cueing, **(extra or {})}
     if run.mpc is not None:

@@ -228,12 +228,14 @@ def run(args) -> int:
         meshcat = start_meshcat(announce=args.meshcat)
     tuner = _tuner(meshcat, parts.commanded_mca, start_values, args) \
         if start_values is not None else None
+    from sp7_drake.quick import live_rate
+
     run_ = simulate_twin(values, parts.commanded_mca, parts.geometry, parts.actuators,
                          parts.plant_options, duration_s=duration,
                          log_rate_hz=config.log_rate_hz, sensors=parts.sensors,
                          seed=config.seed, meshcat=meshcat,
                          progress=progress_bar(sys.stderr),
-                         realtime_rate=1.0 if args.meshcat else 0.0, on_sample=tuner,
+                         realtime_rate=live_rate() if args.meshcat else 0.0, on_sample=tuner,
                          cueing=cueing)
     # One time convention for every command: the outputs keep the input's own time (a file's
     # stamps, --start included; a scenario's from 0), as `sp7 mca` does.
