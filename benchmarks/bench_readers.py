@@ -7,6 +7,7 @@ Prints the best of three reads per file and the rows read per second, and beside
 read numpy.loadtxt of the same file in the same run (the ratio travels between machines).
 """
 
+import argparse
 import pathlib
 import tempfile
 import time
@@ -37,12 +38,16 @@ def phone_log(path: pathlib.Path, rows: int) -> None:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rows", type=int, default=360_000,
+                        help="rows of the generated phone-style log (default 360000: 1 h at 100 Hz)")
+    args = parser.parse_args()
     xplane = REPO / "examples" / "xplane_flight.csv"
     seconds = best_of(3, lambda: read_motion(xplane, "xplane-sp7"))
     print(f"xplane-sp7  5186 rows: {seconds * 1e3:7.1f} ms ({5186 / seconds:,.0f} rows/s)")
     with tempfile.TemporaryDirectory() as folder:
         log = pathlib.Path(folder) / "phone.csv"
-        rows = 360_000
+        rows = args.rows
         phone_log(log, rows)
         options = ReadOptions(columns=parse_columns(
             "t=Time_ms,fx=Acc_X,fy=Acc_Y,fz=Acc_Z,wx=Gyro_X,wy=Gyro_Y,wz=Gyro_Z"),

@@ -20,6 +20,7 @@ SHORT_ARGUMENTS = {
     "benchmarks/bench_mca.py": ["--seconds", "5", "--repeats", "1"],
     "benchmarks/bench_mpc.py": ["--seconds", "3"],
     "benchmarks/bench_plant.py": ["--seconds", "0.2", "--repeats", "1"],
+    "benchmarks/bench_readers.py": ["--rows", "20000"],
     "benchmarks/bench_replay.py": ["--seconds", "2"],
     "benchmarks/bench_sweep.py": ["--cases", "2", "--seconds", "1"],
     "benchmarks/bench_twin.py": ["--repeats", "1", "--seconds", "0.5"],

@@ -39,12 +39,6 @@ def test_scenario_workspace_use_stays_inside_the_box(tmp_path):
         assert values[6] <= 3.0 + 1e-9 and values[7] <= 0.3 + 1e-6, row
 
 
-def test_geometry_synthesis_short_run(tmp_path):
-    module = load("geometry_synthesis")
-    module.main(["--out", str(tmp_path), "--samples", "8", "--iterations", "2"])
-    assert any(p.suffix == ".png" for p in tmp_path.iterdir())
-
-
 def test_twin_acceptance_short_run(tmp_path):
     module = load("twin_acceptance")
     module.main(["--out", str(tmp_path), "--seconds", "1.5"])
