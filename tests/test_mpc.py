@@ -312,7 +312,11 @@ def test_the_live_cueing_steps_the_mpc_as_the_offline_run_does():
 
     motion = np.r_[REST_SPECIFIC_FORCE, 0, 0, 0] + np.repeat(
         np.random.default_rng(9).normal(size=(8, 6)) * [3, 3, 1, .5, .5, .5], 25, axis=0)
-    cueing = Cueing("mpc", SHORT, PERCEPTION, HEAD)
+    # no wall-clock cap: on a busy machine a capped solve falls back to the previous plan in
+    # one run and not in the other; the same steps are what is compared here
+    uncapped = dataclasses.replace(SHORT, solver=dataclasses.replace(SHORT.solver,
+                                                                     time_limit_s=1e3))
+    cueing = Cueing("mpc", uncapped, PERCEPTION, HEAD)
     offline = simulate_mca(MCA, motion, cueing=cueing)
     live = LiveMca(MCA, cueing)
     stepped = np.array([live.step(sample)[0] for sample in motion])
