@@ -6,6 +6,7 @@ import socket
 import pytest
 
 from conftest import sp7
+from live_processes import free_ports
 
 
 @pytest.mark.parametrize("args, named", [
@@ -36,7 +37,10 @@ def test_a_port_in_use_is_refused_and_nothing_is_written(tmp_path):
         port = taken.getsockname()[1]
         result = sp7("serve-twin", "--bind", f"127.0.0.1:{port}", "--duration", "1",
                      "--out", tmp_path / "out", timeout=300)
-        cue = sp7("cue", "--control", f"127.0.0.1:{port}", "--duration", "1", "--out",
+        # its other ports free ones: the defaults may be another test's (README's blocks)
+        listen, controller = free_ports(2)
+        cue = sp7("cue", "--control", f"127.0.0.1:{port}", "--listen", f"127.0.0.1:{listen}",
+                  "--controller", f"127.0.0.1:{controller}", "--duration", "1", "--out",
                   tmp_path / "cue", timeout=300)
     assert result.returncode == 2 and "cannot listen there" in result.stderr
     assert cue.returncode == 2 and "--control" in cue.stderr
