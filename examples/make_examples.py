@@ -36,6 +36,16 @@ ZIP_TIME = (2024, 6, 1, 12, 0, 0)
 """Fixed member time of the phyphox zip (a zip stores one; the bytes must not change)."""
 
 
+def zip_bytes(files: dict[str, str]) -> bytes:
+    """A deflated zip of name -> text, every member stamped ZIP_TIME (the same bytes on
+    every machine)."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, text in files.items():
+            z.writestr(zipfile.ZipInfo(name, ZIP_TIME), text)
+    return buffer.getvalue()
+
+
 def smooth_step(t: np.ndarray, start: float, duration: float) -> np.ndarray:
     """0 before start, 1 after start + duration, a raised cosine between."""
     x = np.clip((t - start) / duration, 0.0, 1.0)
@@ -155,11 +165,7 @@ def phyphox_zip(car, rng) -> bytes:
         "Gyroscope.csv": sensor("Gyroscope", t_gyro, w_d, "rad/s"),
         "meta/device.csv": '"property","value"\n"deviceModel","example"\n',
     }
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
-        for name, text in files.items():
-            z.writestr(zipfile.ZipInfo(name, ZIP_TIME), text)
-    return buffer.getvalue()
+    return zip_bytes(files)
 
 
 def sensor_logger_zip(car, rng) -> bytes:
@@ -188,11 +194,7 @@ def sensor_logger_zip(car, rng) -> bytes:
         "metadata.csv": "version,device name,recording time,platform\n"
                         "3,example,2024-06-01_12-00-00,android\n",
     }
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
-        for name, text in files.items():
-            z.writestr(zipfile.ZipInfo(name, ZIP_TIME), text)
-    return buffer.getvalue()
+    return zip_bytes(files)
 
 
 def sensorlog_csv(car, rng) -> str:

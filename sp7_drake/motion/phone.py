@@ -122,19 +122,25 @@ def _phyphox_columns(path: pathlib.Path, files: list[pathlib.Path]):
     return accel, gyro
 
 
-def read_phyphox(path: str | os.PathLike, options: ReadOptions) -> Recording:
-    """Read a phyphox export (CSV, zip or folder) into a Recording in V."""
+def read_export(path: str | os.PathLike, read_files, options: ReadOptions) -> Recording:
+    """read_files(path, the export's CSV files, options) on a phone app's export (a CSV, a
+    folder, or a zip unpacked into a temporary folder); an error in a zip's member names the
+    zip and the member, not the temporary copy."""
     path = pathlib.Path(path)
     with tempfile.TemporaryDirectory() as folder:
         files = export_files(path, pathlib.Path(folder))
         try:
-            return _read_phyphox_files(path, files, options)
+            return read_files(path, files, options)
         except MotionInputError as e:
             if pathlib.Path(e.path).parent != pathlib.Path(folder):
                 raise
-            # name the zip and its member, not the temporary copy
             raise MotionInputError(f"{path}:{pathlib.Path(e.path).name}", e.line,
                                    e.reason) from None
+
+
+def read_phyphox(path: str | os.PathLike, options: ReadOptions) -> Recording:
+    """Read a phyphox export (CSV, zip or folder) into a Recording in V."""
+    return read_export(path, _read_phyphox_files, options)
 
 
 def _read_phyphox_files(path: pathlib.Path, files: list[pathlib.Path],

@@ -25,13 +25,12 @@ import dataclasses
 import itertools
 import os
 import pathlib
-import tempfile
 
 import numpy as np
 
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.options import ReadOptions
-from sp7_drake.motion.phone import PHONE_DEFAULT_MOUNT, export_files, mount_check
+from sp7_drake.motion.phone import PHONE_DEFAULT_MOUNT, mount_check, read_export
 from sp7_drake.motion.recording import Recording, vehicle_recording
 from sp7_drake.tables import header_cells, read_columns, repeated_rows
 
@@ -42,16 +41,8 @@ SENSORS = ("TotalAcceleration.csv", "Accelerometer.csv", "Gravity.csv", "Gyrosco
 
 def read_sensor_logger(path: str | os.PathLike, options: ReadOptions) -> Recording:
     """Read a Sensor Logger export (zip or folder) into a Recording in V."""
-    path = pathlib.Path(path)
-    with tempfile.TemporaryDirectory() as folder:
-        files = {f.name: f for f in export_files(path, pathlib.Path(folder))}
-        try:
-            return _read(path, files, options)
-        except MotionInputError as e:
-            if pathlib.Path(e.path).parent != pathlib.Path(folder):
-                raise
-            raise MotionInputError(f"{path}:{pathlib.Path(e.path).name}", e.line,
-                                   e.reason) from None
+    return read_export(path, lambda p, files, o: _read(p, {f.name: f for f in files}, o),
+                       options)
 
 
 def _sensor(file: pathlib.Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
