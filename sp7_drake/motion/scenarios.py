@@ -18,11 +18,11 @@ the exact shapes; sampled peaks can be slightly lower.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Callable
 
 import numpy as np
-import scipy.signal
 
 from sp7_drake.motion.profiles import (
     plateau,
@@ -218,6 +218,7 @@ _SWEEP_LEN, _SWEEP_PAUSE, _SWEEP_REST, _SWEEP_TAPER = 40.0, 2.0, 2.0, 2.0
 _SWEEP_AMPLITUDE = (1.0, 1.0, 1.0, 10.0 * DEG, 10.0 * DEG, 10.0 * DEG)
 
 
+@functools.cache
 def _sweep_phase_deg() -> float:
     """Start phase [deg] of the chirp that makes the tapered sweep's integral 0.
 
@@ -235,14 +236,14 @@ def _sweep_phase_deg() -> float:
 
 
 def _chirp(tau, phase_deg: float) -> np.ndarray:
+    import scipy.signal  # here: importing it costs ~1 s at every start of `sp7`
+
     return scipy.signal.chirp(tau, _SWEEP_F0, _SWEEP_LEN, _SWEEP_F1, method="logarithmic", phi=phase_deg)
 
 
 def _sweep_taper(tau) -> np.ndarray:
     return plateau(tau, 0.0, _SWEEP_TAPER, _SWEEP_LEN - 2.0 * _SWEEP_TAPER, _SWEEP_TAPER)
 
-
-_SWEEP_PHASE_DEG = _sweep_phase_deg()
 
 
 def sine_sweep(t: np.ndarray) -> np.ndarray:
@@ -264,7 +265,7 @@ def sine_sweep(t: np.ndarray) -> np.ndarray:
         tau = t - start
         inside = (tau >= 0.0) & (tau <= _SWEEP_LEN)
         tau_in = tau[inside]
-        out[inside, axis] = amplitude * _sweep_taper(tau_in) * _chirp(tau_in, _SWEEP_PHASE_DEG)
+        out[inside, axis] = amplitude * _sweep_taper(tau_in) * _chirp(tau_in, _sweep_phase_deg())
     return out
 
 

@@ -57,7 +57,6 @@ Evidence (test 3, ``examples/xplane_flight.csv``)
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid
 
 from sp7_drake.frames import rotation_about_z
 from sp7_drake.motion.attitude import fit_heading, integrate_body_rates
@@ -95,6 +94,8 @@ def xplane_sp7_kinematics(t: np.ndarray, accel_ogl: np.ndarray, pqr_deg_s: np.nd
     omega_v = rates_to_vehicle(pqr_deg_s)
     accel_w = np.asarray(accel_ogl, dtype=np.float64) @ OGL_TO_ENU.T
     rot = integrate_body_rates(t, omega_v)  # V -> level start frame, heading unknown
+    from scipy.integrate import cumulative_trapezoid  # here: a costly import at start
+
     velocity_w = cumulative_trapezoid(accel_w, t, axis=0, initial=0.0)  # from rest
     rot = rotation_about_z(fit_heading(rot, velocity_w)) @ rot  # V -> east-north-up
     accel_v = np.einsum("kji,kj->ki", rot, accel_w)  # R^T @ a for every sample
