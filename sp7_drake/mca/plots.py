@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sp7_drake.figure_layout import fixed_layout  # noqa: E402
 from sp7_drake.mca.params import TILT_AXES, ClassicalMcaParams, box_si  # noqa: E402
 from sp7_drake.mca.simulate import McaRun  # noqa: E402
 from sp7_drake.mca.summary import POSE_AXES, tilt_rates, workspace_use  # noqa: E402
@@ -58,7 +59,7 @@ def input_vs_reference(params: ClassicalMcaParams, run: McaRun, title: str) -> p
                loc="upper center", ncol=4, fontsize=9, bbox_to_anchor=(0.5, 0.965))
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(title, y=0.993)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fixed_layout(fig, right=0.85, top=0.85, hspace=0.12)
     return fig
 
 
@@ -102,7 +103,7 @@ def tilt_against_threshold(params: ClassicalMcaParams, run: McaRun, title: str,
     fig.legend(handles, labels, loc="upper center", ncol=3, fontsize=8,
                bbox_to_anchor=(0.5, 0.955))
     fig.suptitle(title, y=0.99)
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fixed_layout(fig, left=0.75, top=0.85, hspace=0.12)
     return fig
 
 
@@ -127,7 +128,7 @@ def workspace_use_figure(params: ClassicalMcaParams, run: McaRun, title: str) ->
     bottom.set_ylabel("peak use [%]")
     bottom.set_ylim(0, 115)
     fig.suptitle(title)
-    fig.tight_layout()
+    fixed_layout(fig, left=0.75, hspace=0.3)
     return fig
 
 

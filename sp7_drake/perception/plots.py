@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sp7_drake.figure_layout import fixed_layout  # noqa: E402
 from sp7_drake.perception.judge import Perception  # noqa: E402
 from sp7_drake.perception.metrics import false_and_missing, thresholds_si  # noqa: E402
 from sp7_drake.perception.models import CHANNELS  # noqa: E402
@@ -61,5 +62,5 @@ def perception_figure(perception: Perception, thresholds, title: str) -> plt.Fig
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{title}: perceived motion ({perception.block['model']}; thresholds dotted), "
                  f"score {perception.block['overall_score_percent']:.0f} %", y=0.993)
-    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fixed_layout(fig, top=1.15, hspace=0.3)
     return fig

@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sp7_drake.figure_layout import fixed_layout  # noqa: E402
 from sp7_drake.mca.params import ClassicalMcaParams  # noqa: E402
 from sp7_drake.mca.report import REFERENCE_COLUMNS  # noqa: E402
 from sp7_drake.outputs import write_csv  # noqa: E402
@@ -145,7 +146,7 @@ def tracking_figure(run: TwinRun, title: str) -> plt.Figure:
     right.set_ylabel("error [deg]", color="tab:purple")
     axes[6].set_xlabel("t [s]")
     fig.suptitle(title)
-    fig.tight_layout()
+    fixed_layout(fig, right=0.85, top=0.45, hspace=0.25)
     return fig
 
 
@@ -166,7 +167,7 @@ def joints_figure(actuators: ActuatorParams, run: TwinRun, title: str) -> plt.Fi
     top.legend(ncol=7, fontsize=8, loc="upper right")
     bottom.set_xlabel("t [s]")
     fig.suptitle(title + " (red: limits)")
-    fig.tight_layout()
+    fixed_layout(fig, top=0.45, hspace=0.15)
     return fig
 
 
@@ -208,7 +209,7 @@ def sensors_figure(run: TwinRun, title: str) -> plt.Figure:
     bottom.set_title(f"loss of tracking: tracker {loss[0]:.2f} %, HMD {loss[1]:.2f} %",
                      fontsize=9)
     fig.suptitle(title + ": motion compensation (HMD pose in the platform frame)")
-    fig.tight_layout()
+    fixed_layout(fig, left=1.1, top=0.45, hspace=0.2)
     return fig
 
 
