@@ -2,9 +2,10 @@
 command lines (the test that runs every command block of README.md sets it).
 
 Only these are affected, and each says so on stderr when it applies (live_rate below too):
-``sp7 omct`` settles QUICK_SETTLE_S instead of 60 s before its fit (figures of a transient,
-not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET evaluations (population QUICK_POPULATION)
-and judges its result held out on one motion (without --holdout).
+``sp7 omct`` settles one period instead of 60 s and fits one period instead of two (figures
+of a transient, not the describing function), and ``sp7 autotune`` stops after QUICK_BUDGET
+evaluations (population QUICK_POPULATION) and judges its result held out on one motion
+(without --holdout).
 """
 
 from __future__ import annotations
@@ -13,8 +14,9 @@ import os
 import sys
 
 ENVIRONMENT_VARIABLE = "SP7_QUICK"
-QUICK_SETTLE_S = 10.0
-"""The OMCT's transient left out before its fit under SP7_QUICK [s] (60 s otherwise)."""
+QUICK_PERIODS = 1
+"""The OMCT's periods of transient left out, and then fitted, under SP7_QUICK (otherwise
+60 s, at least two periods, and two periods)."""
 QUICK_BUDGET = 6
 """The most evaluations `sp7 autotune` makes under SP7_QUICK."""
 QUICK_POPULATION = 3

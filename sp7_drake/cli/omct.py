@@ -102,14 +102,15 @@ def run(args) -> int:
     params = load_mca_params(args.params) if args.params is not None else ClassicalMcaParams()
     geometry = geometry_of(args.geometry)
     cueing = _cueing(args, geometry)
-    from sp7_drake.perception.omct import SETTLE_S
-    from sp7_drake.quick import QUICK_SETTLE_S, quick, say
+    from sp7_drake.perception.omct import PERIODS, SETTLE_S
+    from sp7_drake.quick import QUICK_PERIODS, quick, say
 
-    settle_s = QUICK_SETTLE_S if quick() else SETTLE_S
+    settle_s, periods = (0.0, QUICK_PERIODS) if quick() else (SETTLE_S, PERIODS)
     if quick():
-        say(f"the OMCT settles {QUICK_SETTLE_S:g} s instead of {SETTLE_S:g} s")
+        say(f"the OMCT settles {QUICK_PERIODS} period(s) instead of {SETTLE_S:g} s and fits "
+            f"{QUICK_PERIODS} instead of {PERIODS}")
     rows = run_omct(params, geometry.seat_height_m + args.head, amplitudes, cueing=cueing,
-                    frequencies=frequencies, settle_s=settle_s)
+                    frequencies=frequencies, settle_s=settle_s, periods=periods)
     title = f"OMCT: {args.params or 'shipped MCA'}" + ("" if cueing is None else
                                                         f", {args.cueing}")
     with staged_output(args.out, "omct") as stage:

@@ -80,12 +80,12 @@ PERIODS = 2      # whole periods fitted
 
 
 def test_motion(test: OmctTest, w: float, amplitude: float, fs: float,
-                settle_s: float = SETTLE_S) -> tuple[np.ndarray, int]:
+                settle_s: float = SETTLE_S, periods: int = PERIODS) -> tuple[np.ndarray, int]:
     """(K, 6) vehicle motion of one test at w [rad/s] and the first sample of the fit, after
-    settle_s [s] (at least two periods) of transient."""
+    settle_s [s] (at least `periods` periods) of transient, `periods` periods fitted."""
     period = 2 * np.pi / w
-    settle = max(settle_s, 2 * period)
-    samples = int(np.ceil((settle + PERIODS * period) * fs))
+    settle = max(settle_s, periods * period)
+    samples = int(np.ceil((settle + periods * period) * fs))
     t = np.arange(samples) / fs
     motion = rest_motion(samples)
     if test.input_kind == "force":
@@ -128,7 +128,7 @@ def amplitude_at(amplitudes: dict, kind: str, index: int) -> float:
 def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
              amplitudes: dict | None = None, tests: tuple[OmctTest, ...] = TESTS,
              cueing=None, frequencies: tuple[float, ...] = FREQUENCIES_RAD_S,
-             settle_s: float = SETTLE_S) -> list[dict]:
+             settle_s: float = SETTLE_S, periods: int = PERIODS) -> list[dict]:
     """Every test at every frequency through the MCA (the batch path, which equals the
     Diagram; the twelve frequencies of a test run as twelve instances at once), with the
     linear prediction beside each point: rows {test, input, output, frequency_rad_s,
@@ -136,13 +136,13 @@ def run_omct(params: ClassicalMcaParams, head_above_platform_m: float,
 
     cueing (sp7_drake.mca.pipeline.Cueing): the MPC's describing function instead, each
     point one run of its Diagram; the predicted columns are then the classical MCA's linear
-    prediction (for comparison) and linear is None."""
+    prediction (for comparison) and linear is None. settle_s [s], periods: as test_motion."""
     amplitudes = amplitudes or DEFAULT_AMPLITUDES
     fs = params.sample_rate_hz
     rows = []
     for test in tests:
         runs = [test_motion(test, w, amplitude_at(amplitudes, test.input_kind, i), fs,
-                            settle_s)
+                            settle_s, periods)
                 for i, w in zip(_indices(frequencies), frequencies)]
         if cueing is None:
             longest = max(len(m) for m, _ in runs)
