@@ -148,9 +148,12 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     out = tmp_path / "server"
     sent = {"fuzz": 0, "probe": 0, "startup": 0}
     with sp7_process("serve-twin", "--bind", f"{LOOPBACK}:{port}", "--duration", "600",
-                     "--out", out) as server, \
+                     "--out", out) as server, udp_socket() as starter, \
             udp_socket() as probe, udp_socket() as fuzzer, udp_socket() as other:
-        _until_answered(lambda: _probe_connect(probe, port, sent, timeout=0.1), "serve-twin")
+        # The probes of the start go from their own socket: the answers to those the
+        # server read late must not pass for the answers to the later probes.
+        _until_answered(lambda: _probe_connect(starter, port, sent, timeout=0.1),
+                        "serve-twin")
         sent["startup"], sent["probe"] = sent["probe"], 0
         sources = (fuzzer, other)
 
@@ -220,20 +223,24 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
                          f"{LOOPBACK}:{control}", "--controller",
                          f"{LOOPBACK}:{fake_controller.getsockname()[1]}", "--grace", "5",
                          "--duration", "600", "--out", out) as cue, \
-                udp_socket() as operator, udp_socket() as plugin, udp_socket() as words:
+                udp_socket() as starter, udp_socket() as operator, udp_socket() as plugin, \
+                udp_socket() as words:
 
-            def stat(timeout=10.0) -> float:
+            def stat(timeout=10.0, sock=operator) -> float:
+                """Seconds until the manager answers a STAT: it has read what came before
+                (on one socket, one answer per STAT, so that no late answer to an earlier
+                STAT lets the fuzz run ahead of the manager)."""
                 start = time.monotonic()
-                operator.sendto(b"STAT", (LOOPBACK, control))
+                sock.sendto(b"STAT", (LOOPBACK, control))
                 counts["stat"] += 1
-                operator.settimeout(timeout)
-                while not operator.recvfrom(256)[0].startswith(b"msgReceived"):
+                sock.settimeout(timeout)
+                while not sock.recvfrom(256)[0].startswith(b"msgReceived"):
                     pass
                 return time.monotonic() - start
 
             def answered():
                 serve_controller()
-                stat(0.1)
+                stat(0.1, sock=starter)
             _until_answered(answered, "sp7 cue")
             counts["startup"], counts["stat"] = counts["stat"], 0
 

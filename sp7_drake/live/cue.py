@@ -17,7 +17,8 @@ Control words (docs/sp7_protocol.md section 8): CONN (connect; "OK" once connect
 ("OK" if connected, else "NO"; nothing if already started), STOP (RESET; "OK", or "NO" when
 not connected), DISC (DISCONNECT; unlike the lab's manager it also clears `started`), STAT
 ("msgReceived <n> motionDataReceived <m>"), QUIT ("OK", RESET and DISCONNECT if connected,
-exit). "ENDSESSION" goes to the last control sender when input loss ends a session.
+exit; the plugin's datagrams that came before it are read and counted first: they wait on
+another socket, which this loop may not have read since). "ENDSESSION" goes to the last control sender when input loss ends a session.
 """
 
 from __future__ import annotations
@@ -431,6 +432,10 @@ class CueManager:
                 for sock in readable:
                     for data, source in drain(sock):
                         handlers[sock](data, source)
+                if self.quit:
+                    for data, source in drain(self.plugin_sock):
+                        self.plugin_datagram(data, source)
+                    break
                 now = self.now()
                 if now < next_tick:
                     continue
