@@ -4,13 +4,13 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, settings
 from hypothesis import strategies as st
 
+import cli_runner
 from sp7_drake.mca.params import ClassicalMcaParams
 from sp7_drake.units import STANDARD_GRAVITY
 
@@ -38,10 +38,10 @@ def system_program(*names: str, package: str) -> str:
 
 
 def sp7(*args, cwd=None, timeout=300) -> subprocess.CompletedProcess:
-    """The `sp7` command as a user runs it (a subprocess, headless plots), output captured."""
-    return subprocess.run([sys.executable, "-m", "sp7_drake.cli", *map(str, args)],
-                          capture_output=True, text=True, cwd=cwd, timeout=timeout,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
+    """The `sp7` command as a user runs it (a process of its own, headless plots), output
+    captured (tests/cli_runner.py)."""
+    return cli_runner.run("sp7", args, cwd=cwd, env={**os.environ, "MPLBACKEND": "Agg"},
+                          timeout=timeout)
 
 
 def examples(count: int) -> int:

@@ -1,15 +1,12 @@
 """Pipeline descriptions: the MCA-only pipeline, the tracking margin, the box never left."""
 
 import dataclasses
-import os
 import pathlib
-import subprocess
-import sys
 
-import numpy as np
 import pytest
 from pydrake.systems.framework import Diagram
 
+from conftest import sp7
 from sp7_drake.config import ParameterError
 from sp7_drake.mca.params import ClassicalMcaParams, WorkspaceBox
 from sp7_drake.mca.summary import workspace_use
@@ -21,8 +18,6 @@ from sp7_drake.twin.simulate import simulate_twin
 from sp7_drake.motion.signal import rest_motion
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-CLI = [sys.executable, "-m", "sp7_drake.cli"]
-ENV = {**os.environ, "MPLBACKEND": "Agg"}
 
 
 def _system_names(diagram) -> set[str]:
@@ -48,25 +43,21 @@ def test_mca_only_pipeline_builds_the_mca_without_the_plant():
 
 def test_simulating_the_mca_only_pipeline_writes_what_sp7_mca_writes(tmp_path):
     yaml = REPO / "diagrams" / "sp7_mca_only.yaml"
-    a = subprocess.run(CLI + ["simulate", str(yaml), "--scenario", "braking", "--out",
-                              str(tmp_path / "a")], capture_output=True, text=True, env=ENV,
-                       timeout=300)
+    a = sp7("simulate", str(yaml), "--scenario", "braking", "--out",
+            str(tmp_path / "a"))
     assert a.returncode == 0, a.stderr
-    b = subprocess.run(CLI + ["mca", "--scenario", "braking", "--out", str(tmp_path / "b")],
-                       capture_output=True, text=True, env=ENV, timeout=300)
+    b = sp7("mca", "--scenario", "braking", "--out", str(tmp_path / "b"))
     assert b.returncode == 0, b.stderr
     assert (tmp_path / "a" / "reference.csv").read_text() == \
         (tmp_path / "b" / "reference.csv").read_text()
     assert not (tmp_path / "a" / "platform.csv").exists()
-    drawn = subprocess.run(CLI + ["diagram", str(yaml), "--out", str(tmp_path / "mca.dot")],
-                           capture_output=True, text=True, timeout=300)
+    drawn = sp7("diagram", str(yaml), "--out", str(tmp_path / "mca.dot"))
     assert drawn.returncode == 0, drawn.stderr
     dot = (tmp_path / "mca.dot").read_text()
     assert "mca" in dot and "joint_drives" not in dot
     # The MCA-only pipeline draws its reference live (--meshcat) but has no plant to replay.
-    refused = subprocess.run(CLI + ["simulate", str(yaml), "--html", str(tmp_path / "r.html"),
-                                    "--out", str(tmp_path / "never")], capture_output=True,
-                             text=True, timeout=300)
+    refused = sp7("simulate", str(yaml), "--html", str(tmp_path / "r.html"),
+                  "--out", str(tmp_path / "never"))
     assert refused.returncode == 2 and "full pipeline" in refused.stderr
     assert not (tmp_path / "never").exists() and not (tmp_path / "r.html").exists()
 
@@ -94,8 +85,7 @@ def test_a_margin_that_leaves_the_mca_no_room_is_refused():
 def test_bad_margin_in_the_pipeline_is_refused_naming_the_field(tmp_path):
     path = tmp_path / "p.yaml"
     path.write_text("tracking_margin:\n  position_mm: -1.0\n")
-    result = subprocess.run(CLI + ["simulate", str(path), "--out", str(tmp_path / "never")],
-                            capture_output=True, text=True, timeout=300)
+    result = sp7("simulate", str(path), "--out", str(tmp_path / "never"))
     assert result.returncode == 2
     assert "p.yaml:2: field 'tracking_margin.position_mm'" in result.stderr
 

@@ -3,12 +3,11 @@
 import os
 import signal
 import subprocess
-import sys
 
 import numpy as np
 from PIL import Image
 
-from conftest import system_program
+from conftest import sp7, system_program
 
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                   "--no-first-run", "--disable-background-networking",
@@ -44,11 +43,8 @@ def screenshot(chromium, html, shot, profile, attempts=2, timeout_s=60):
 def test_replay_draws_the_model(tmp_path):
     chromium = system_program("chromium", "chromium-browser", package="chromium")
     html = tmp_path / "replay.html"
-    result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
-                             "braking", "--duration", "1", "--html", str(html),
-                             "--out", str(tmp_path / "run")],
-                            capture_output=True, text=True, timeout=300,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+    result = sp7("simulate", "--scenario", "braking", "--duration", "1", "--html", str(html),
+                 "--out", str(tmp_path / "run"))
     assert result.returncode == 0, result.stderr
     assert html.stat().st_size > 100_000 and oct(html.stat().st_mode)[-3:] != "600"
     shot = tmp_path / "shot.png"

@@ -1,13 +1,13 @@
 """Every script in analyses/ and benchmarks/ that neither README.md (test_readme_commands.py)
-nor another test runs, in a short mode, as a user runs it (a subprocess): it exits 0 and prints the figures it is for. The figures
-themselves are not judged here (benchmarks measure the machine); the analyses with claims
-have their own tests (test_analyses.py, test_benchmarks.py)."""
+nor another test runs, in a short mode, as a user runs it (a process of its own,
+tests/cli_runner.py): it exits 0 and prints the figures it is for. The figures themselves
+are not judged here (benchmarks measure the machine); the analyses with claims have their own
+tests (test_analyses.py, test_benchmarks.py)."""
 
 import os
 import pathlib
-import subprocess
-import sys
 
+import cli_runner
 import pytest
 from script_modes import PRINTS, SHORT_ARGUMENTS
 
@@ -50,8 +50,7 @@ def test_every_script_is_run_by_a_test():
 @pytest.mark.parametrize("script", SHORT_RUNS)
 def test_script_runs_in_its_short_mode(script, tmp_path):
     arguments, expected = SHORT_ARGUMENTS.get(script, []), PRINTS.get(script, "")
-    result = subprocess.run([sys.executable, str(REPO / script), *arguments], cwd=tmp_path,
-                            capture_output=True, text=True, timeout=600,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+    result = cli_runner.run("script", [REPO / script, *arguments], cwd=tmp_path,
+                            env={**os.environ, "MPLBACKEND": "Agg"}, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
     assert expected in result.stdout, result.stdout[-3000:]

@@ -3,10 +3,7 @@
 import dataclasses
 import json
 import math
-import os
 import pathlib
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -14,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from conftest import system_program
+from conftest import sp7, system_program
 from sp7_drake.config import ParameterError
 from sp7_drake.mca.params import ClassicalMcaParams
 from sp7_drake.mechanism.geometry import Sp7Geometry
@@ -113,10 +110,7 @@ def test_sampling_half_a_step_after_the_plant_equals_sampled_plant_ports(loop_mo
 
 def test_simulate_command_writes_every_output(tmp_path):
     out = tmp_path / "sim"
-    result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
-                             "braking", "--duration", "3", "--out", str(out)],
-                            capture_output=True, text=True, timeout=300,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+    result = sp7("simulate", "--scenario", "braking", "--duration", "3", "--out", str(out))
     assert result.returncode == 0, result.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["duration_s"] == pytest.approx(3.0)
@@ -132,16 +126,14 @@ def test_simulate_command_writes_every_output(tmp_path):
     assert (out / "sensors.csv").read_text().splitlines()[0].startswith("t,tracker_x")
     for name in ("tracking.png", "joints.png", "sensors.png"):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
-    bad = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "simulate", "--scenario",
-                          "braking", "--duration", "99", "--out", str(tmp_path / "never")],
-                         capture_output=True, text=True, timeout=300)
+    bad = sp7("simulate", "--scenario", "braking", "--duration", "99", "--out",
+              str(tmp_path / "never"))
     assert bad.returncode == 2 and "--duration" in bad.stderr
     assert not (tmp_path / "never").exists()
 
 
 def _draw_diagram(path: pathlib.Path) -> str:
-    result = subprocess.run([sys.executable, "-m", "sp7_drake.cli", "diagram", "--out",
-                             str(path)], capture_output=True, text=True, timeout=300)
+    result = sp7("diagram", "--out", str(path))
     assert result.returncode == 0, result.stderr
     text = path.read_text()
     for stage in ("mca", "ik", "joint_drives", "vive_tracker", "vive_hmd",

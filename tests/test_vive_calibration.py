@@ -1,14 +1,12 @@
 """The calibrated Vive model against the thesis's tables, and `sp7 vive-eval`."""
 
 import json
-import os
 import pathlib
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
+from conftest import sp7
 from sp7_drake.vive.params import ViveParams
 from sp7_drake.tracking.benchmark import BENCHMARK_SEED, judge, target_checks
 from sp7_drake.tracking.calibration import predicted_loss_percent, sweep_speed_profiles
@@ -20,7 +18,6 @@ from sp7_drake.tracking.trajectory_io import write_trajectory
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 FACTS = thesis_facts()
-CLI = [sys.executable, "-m", "sp7_drake.cli"]
 
 
 @pytest.mark.parametrize("device", ["tracker", "controller", "hmd"])
@@ -96,10 +93,8 @@ def _ground_truth(path: pathlib.Path, speed: float = 0.1) -> None:
 def test_vive_eval_simulates_then_evaluates_the_same_data_measured(tmp_path):
     truth = tmp_path / "truth.csv"
     _ground_truth(truth)
-    sim = subprocess.run(CLI + ["vive-eval", "--device", "tracker", "--reference", str(truth),
-                                "--seed", "5", "--out", str(tmp_path / "sim")],
-                         capture_output=True, text=True, timeout=300,
-                         env={**os.environ, "MPLBACKEND": "Agg"})
+    sim = sp7("vive-eval", "--device", "tracker", "--reference", str(truth),
+              "--seed", "5", "--out", str(tmp_path / "sim"))
     assert sim.returncode == 0, sim.stderr
     report = json.loads((tmp_path / "sim" / "report.json").read_text())
     for key in ("reliable", "loss_percent", "position_mean_mm", "average_speed_mm_s",
@@ -110,21 +105,17 @@ def test_vive_eval_simulates_then_evaluates_the_same_data_measured(tmp_path):
     assert 0.5 < report["position_mean_mm"] < 20.0 and report["reliable"] is True
     for name in ("cdf_position.png", "cdf_orientation.png"):
         assert (tmp_path / "sim" / name).read_bytes()[:4] == b"\x89PNG"
-    again = subprocess.run(CLI + ["vive-eval", "--device", "tracker", "--reference", str(truth),
-                                  "--measured", str(tmp_path / "sim" / "measured.csv"),
-                                  "--out", str(tmp_path / "real")],
-                           capture_output=True, text=True, timeout=300,
-                           env={**os.environ, "MPLBACKEND": "Agg"})
+    again = sp7("vive-eval", "--device", "tracker", "--reference", str(truth),
+                "--measured", str(tmp_path / "sim" / "measured.csv"),
+                "--out", str(tmp_path / "real"))
     assert again.returncode == 0, again.stderr
     measured = json.loads((tmp_path / "real" / "report.json").read_text())
     assert measured["position_mean_mm"] == pytest.approx(report["position_mean_mm"], rel=1e-4)
     assert measured["reliable"] == report["reliable"] and measured["simulated"] is False
     # a demanding application: 1 mm average error is not met
-    strict = subprocess.run(CLI + ["vive-eval", "--device", "tracker", "--reference", str(truth),
-                                   "--seed", "5", "--delta-avg-mm", "1", "--out",
-                                   str(tmp_path / "strict")],
-                            capture_output=True, text=True, timeout=300,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+    strict = sp7("vive-eval", "--device", "tracker", "--reference", str(truth),
+                 "--seed", "5", "--delta-avg-mm", "1", "--out",
+                 str(tmp_path / "strict"))
     assert strict.returncode == 0, strict.stderr
     assert json.loads((tmp_path / "strict" / "report.json").read_text())["reliable"] is False
 
@@ -134,9 +125,8 @@ def test_vive_eval_refuses_bad_trajectories_naming_file_and_line(tmp_path):
     lines = ["t,x,y,z,qw,qx,qy,qz"] + [f"{0.01 * k},0,0,1,1,0,0,0" for k in range(40)]
     lines[5] = "0.04,0,zero,1,1,0,0,0"
     bad.write_text("\n".join(lines) + "\n")
-    result = subprocess.run(CLI + ["vive-eval", "--device", "hmd", "--reference", str(bad),
-                                   "--out", str(tmp_path / "never")],
-                            capture_output=True, text=True, timeout=300)
+    result = sp7("vive-eval", "--device", "hmd", "--reference", str(bad),
+                 "--out", str(tmp_path / "never"))
     assert result.returncode == 2
     assert f"{bad}:6:" in result.stderr and "'y'" in result.stderr
     assert not (tmp_path / "never").exists()
