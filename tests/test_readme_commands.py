@@ -4,8 +4,12 @@ A command block is a fenced block whose every line (``\\`` continuations joined)
 ``sp7 ...``, ``.venv/bin/python ...``, ``python -m ...`` or ``make ...``; a ``python`` fence is a
 program. Each block runs in a fresh folder that holds what a clone has beside README.md
 (examples/, params/, diagrams/, data/, analyses/, benchmarks/, a copy of urdf/, the virtual
-environment as .venv), line after line through bash, as a user pastes it; every line must exit
-0. The only changes to what is written:
+environment as .venv), line after line as a user pastes it; every line must exit 0. A line of
+plain words ``sp7 ARGS`` or ``.venv/bin/python SCRIPT ARGS`` runs as the program would, in a
+process of its own forked from one that has imported the package (tests/cli_runner.py: the
+interpreter's start is ~3.5 s of each); a line with shell syntax runs through bash, as do the
+serving commands and ``make demo`` (the installed ``sp7`` program). The only changes to what is
+written:
 
 * a script of analyses/ or benchmarks/ gets its short mode's arguments appended
   (tests/script_modes.py: seconds, not minutes; the README's own arguments are kept);
@@ -13,7 +17,10 @@ environment as .venv), line after line through bash, as a user pastes it; every 
   visualizer) run side by side, must still be serving (or have exited 0) after a while, and
   are then stopped with Ctrl-C (SIGINT), which must end them with exit 0;
 * ``make test`` is this suite itself and is not run from inside it;
-* ``SP7_QUICK=1`` is set: ``sp7 omct`` settles 10 s instead of 60 s, ``sp7 autotune``
+* a command the README repeats in a later block (a list of every analysis, say) runs in the
+  first block that has it (the comparison ignores ``#`` comments);
+* ``SP7_QUICK=1`` is set: ``sp7 omct`` settles and fits one period (not 60 s and two),
+  ``sp7 autotune``
   stops after 6 evaluations judged held out on one motion, and a ``--meshcat`` run is not
   paced to the wall clock (sp7_drake/quick.py; each says so).
 """
@@ -35,6 +42,8 @@ import time
 
 import pytest
 
+import cli_runner
+from conftest import system_program
 from script_modes import PRINTS, SHORT_ARGUMENTS
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -45,6 +54,11 @@ LINKED = ("examples", "params", "diagrams", "data", "analyses", "benchmarks")
 COPIED = ("urdf",)
 COMMAND = re.compile(r"^(sp7 |\.venv/bin/python |python -m |make )")
 SERVING = re.compile(r"^(sp7 (serve-twin|cue)\b|python -m pydrake\.visualization)")
+PYTHON = ".venv/bin/python"
+SHELL_SYNTAX = re.compile(r"[|&;<>()$`*?~\\\[\]{}]")
+"""A line with any of these goes through bash; others are plain words (see run_line)."""
+GRAPHVIZ = re.compile(r"^sp7 diagram\b.*\.svg\b")
+"""A line that renders with Graphviz's dot (a system program: see tests/conftest.py)."""
 SERVE_S = 8.0       # a serving command must still run (or have exited 0) this long
 LINE_TIMEOUT_S = 900.0
 
@@ -137,8 +151,14 @@ def default_ports_lock():
 
 
 def run_line(command: str, cwd: pathlib.Path) -> None:
-    result = subprocess.run(["bash", "-c", as_run(command)], cwd=cwd, env=environment(),
-                            capture_output=True, text=True, timeout=LINE_TIMEOUT_S)
+    words = shlex.split(as_run(command))
+    if SHELL_SYNTAX.search(command.split("#")[0]) or not words[0] in ("sp7", PYTHON):
+        result = subprocess.run(["bash", "-c", as_run(command)], cwd=cwd, env=environment(),
+                                capture_output=True, text=True, timeout=LINE_TIMEOUT_S)
+    elif words[0] == "sp7":
+        result = cli_runner.run("sp7", words[1:], cwd, environment(), LINE_TIMEOUT_S)
+    else:
+        result = cli_runner.run("script", words[1:], cwd, environment(), LINE_TIMEOUT_S)
     assert result.returncode == 0, (f"README line `{command}` exited {result.returncode}:\n"
                                     f"{result.stdout[-2000:]}\n{result.stderr[-3000:]}")
     expected = PRINTS.get(script_of(command) or "", "")
@@ -174,6 +194,16 @@ def run_serving(commands: list[str], cwd: pathlib.Path) -> None:
 
 
 BLOCKS = command_blocks()
+FIRST_BLOCK: dict[str, int] = {}
+"""Each command's first block (its line): a command that the README repeats further down runs
+in that block only."""
+for _start, _kind, _lines in BLOCKS:
+    for _command in _lines:
+        FIRST_BLOCK.setdefault(shlex.join(shlex.split(_command, comments=True)), _start)
+
+
+def first_seen(command: str, start: int) -> bool:
+    return FIRST_BLOCK[shlex.join(shlex.split(command, comments=True))] == start
 
 
 def test_the_readme_has_its_command_blocks():
@@ -192,7 +222,10 @@ def test_a_readme_block_runs_as_written(start, kind, lines, tmp_path):
         program.write_text("\n".join(lines) + "\n")
         run_line(f".venv/bin/python {program.name}", cwd)
         return
+    lines = [c for c in lines if first_seen(c, start)]
     serving = [c for c in lines if SERVING.match(c)]
+    if any(GRAPHVIZ.match(c) for c in lines):
+        system_program("dot", package="graphviz")
     for command in lines:
         if command.startswith("make test"):
             continue   # the suite itself
