@@ -32,6 +32,9 @@ HEAD = Sp7Geometry().seat_height_m + PERCEPTION.head.height_above_seat_m
 DT = MCA.dt
 LOWER, UPPER = box_bounds(MCA.workspace)
 SHORT = dataclasses.replace(MpcParams(), horizon_blocks=[1, 1, 2, 4, 8, 16, 32, 64])
+UNCAPPED = dataclasses.replace(SHORT, solver=dataclasses.replace(SHORT.solver, time_limit_s=1e3))
+"""No wall-clock cap, for tests that compare solutions: on a busy machine a capped solve stops
+early or falls back to the previous plan in one run and not in another."""
 
 
 def test_shipped_yaml_equals_the_dataclass_defaults():
@@ -96,7 +99,7 @@ def test_the_qp_agrees_with_an_independent_solver():
     same matrices: the same optimum."""
     from pydrake.solvers import ClarabelSolver, MathematicalProgram
 
-    controller = MpcController(SHORT, MCA, PERCEPTION, HEAD)
+    controller = MpcController(UNCAPPED, MCA, PERCEPTION, HEAD)
     rng = np.random.default_rng(11)
     state = controller.initial_state()
     checked = 0
@@ -312,11 +315,7 @@ def test_the_live_cueing_steps_the_mpc_as_the_offline_run_does():
 
     motion = np.r_[REST_SPECIFIC_FORCE, 0, 0, 0] + np.repeat(
         np.random.default_rng(9).normal(size=(8, 6)) * [3, 3, 1, .5, .5, .5], 25, axis=0)
-    # no wall-clock cap: on a busy machine a capped solve falls back to the previous plan in
-    # one run and not in the other; the same steps are what is compared here
-    uncapped = dataclasses.replace(SHORT, solver=dataclasses.replace(SHORT.solver,
-                                                                     time_limit_s=1e3))
-    cueing = Cueing("mpc", uncapped, PERCEPTION, HEAD)
+    cueing = Cueing("mpc", UNCAPPED, PERCEPTION, HEAD)
     offline = simulate_mca(MCA, motion, cueing=cueing)
     live = LiveMca(MCA, cueing)
     stepped = np.array([live.step(sample)[0] for sample in motion])
