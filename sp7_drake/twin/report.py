@@ -18,10 +18,11 @@ from sp7_drake.mca.params import ClassicalMcaParams  # noqa: E402
 from sp7_drake.mca.report import REFERENCE_COLUMNS  # noqa: E402
 from sp7_drake.outputs import write_csv  # noqa: E402
 from sp7_drake.mca.summary import (  # noqa: E402
-    POSE_AXES, reference_verdicts, summarize, workspace_use)
+    POSE_AXES, peaks_summary, reference_verdicts)
 from sp7_drake.mechanism.joint_io import POSE_COLUMNS  # noqa: E402
 from sp7_drake.drives.params import ActuatorParams  # noqa: E402
 from sp7_drake.drives.joint_drives import drive_arrays  # noqa: E402
+from sp7_drake.twin.peaks import named_peaks  # noqa: E402
 from sp7_drake.twin.poses import tracking_errors  # noqa: E402
 from sp7_drake.twin.simulate import TwinRun  # noqa: E402
 
@@ -74,9 +75,8 @@ def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: Twi
     """summary.json's figures."""
     position, angle = tracking_errors(run.platform_reference[:, 0:6], run.platform_pose)
     arrays = drive_arrays(actuators)
-    torque_peak = np.abs(run.actuation).max(axis=0)
-    speed_peak = np.abs(run.joint_state[:, 7:14]).max(axis=0)
-    true_use = workspace_use(params, run.platform_pose)
+    peaks = named_peaks(run.peaks, params)
+    torque_peak, speed_peak, true_use = peaks["torque"], peaks["speed"], peaks["true_use"]
     out = {
         "duration_s": run.simulated_s,
         "samples": int(len(run.t)),
@@ -89,7 +89,7 @@ def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: Twi
             "orientation_rms_deg": math.degrees(float(np.sqrt(np.mean(angle ** 2)))),
             "orientation_max_deg": math.degrees(float(angle.max())),
         },
-        "peak_true_workspace_use_percent": {a: float(true_use[:, j].max())
+        "peak_true_workspace_use_percent": {a: float(true_use[j])
                                             for j, a in enumerate(POSE_AXES)},
         "joint_torque_peak_nm": dict(zip(JOINTS, torque_peak.tolist())),
         "joint_torque_limit_nm": dict(zip(JOINTS, arrays.torque_limit.tolist())),
@@ -101,7 +101,8 @@ def twin_summary(params: ClassicalMcaParams, actuators: ActuatorParams, run: Twi
             "tracker": 100.0 * float(1.0 - run.tracker_tracking.mean()),
             "hmd": 100.0 * float(1.0 - run.hmd_tracking.mean())},
     }
-    reference = summarize(params, run.platform_reference, run.tilt)
+    reference = peaks_summary(params, peaks["reference_use"], peaks["tilt_rate"],
+                              peaks["tilt_acceleration"])
     out.update({f"reference_{k}" if k == "peak_workspace_use_percent" else k: v
                 for k, v in reference.items()})
     out["verdicts"] = verdicts(params, reference, true_use, torque_peak, speed_peak,
@@ -114,9 +115,9 @@ def verdicts(params: ClassicalMcaParams, reference: dict, true_use: np.ndarray,
              torque_peak: np.ndarray, speed_peak: np.ndarray, torque_limit: np.ndarray,
              speed_limit: np.ndarray) -> dict[str, bool]:
     """Each limit a run must keep, judged from what it is about: the plant's true pose
-    against the prescribed box (use <= 100 %), the reference's tilt rate and acceleration
-    against their thresholds, and every drive below its torque and speed limits (a drive at
-    its limit could not do what it was asked)."""
+    against the prescribed box (peak use (6) <= 100 %), the reference's tilt rate and
+    acceleration against their thresholds, and every drive below its torque and speed limits
+    (peaks (7); a drive at its limit could not do what it was asked)."""
     return {
         "true_pose_inside_workspace": bool(np.all(true_use <= 100.0 + 1e-9)),
         **reference_verdicts(reference),

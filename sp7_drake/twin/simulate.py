@@ -19,12 +19,14 @@ from sp7_drake.mechanism.plant import PlantOptions, holding_torques, set_joint_p
 from sp7_drake.drives.params import ActuatorParams
 from sp7_drake.drives.joint_drives import drive_arrays, set_reflected_inertia
 from sp7_drake.twin.builder import AddTwinViewers, MakeSp7Twin, Sp7Twin
+from sp7_drake.twin.peaks import RunPeaks
 from sp7_drake.twin.poses import task_poses_from_states
 
 
 @dataclasses.dataclass(frozen=True)
 class TwinRun:
-    """Logs of one run, sampled every log period from t = 0."""
+    """Logs of one run, sampled every log period from t = 0, and the peaks it is judged on
+    (sp7_drake.twin.peaks: at every step of their own time base, whatever the log period)."""
 
     t: np.ndarray                   # (K,) s
     vehicle_motion: np.ndarray      # (K, 6)
@@ -43,6 +45,7 @@ class TwinRun:
     simulated_s: float
     wall_time_s: float
     build_time_s: float
+    peaks: np.ndarray               # RunPeaks' output at the end: from every step, not the logs
     mpc: dict | None = None         # the MPC cueing's statistics (MpcStatistics.summary)
 
     @property
@@ -100,6 +103,11 @@ class TwinHarness:
     logger: object
     columns: dict
     visualizer: object | None
+    peaks: RunPeaks
+
+    def run_peaks(self, context) -> np.ndarray:
+        """RunPeaks' output in context (the peaks the verdicts are judged on)."""
+        return self.peaks.get_output_port().Eval(self.peaks.GetMyContextFromRoot(context))
 
     def logs(self, context) -> tuple[np.ndarray, dict]:
         """(sample times (K,) [s], {name: (K, size) samples}) logged in context."""
@@ -131,6 +139,10 @@ def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         builder.Connect(port, logged.get_input_port(i))
     logger = LogVectorOutput(logged.get_output_port(), builder, log_period_s)
     logger.set_name("log")
+    step_s = min(plant_options.time_step_s, drive_arrays(actuators).dt)
+    peaks = builder.AddNamedSystem("run_peaks", RunPeaks(mca_params, twin.plant, step_s))
+    for name in ("platform_reference", "tilt", "actuation", "joint_state", "plant_state"):
+        builder.Connect(twin_system.GetOutputPort(name), peaks.GetInputPort(name))
     ends = np.cumsum(sizes)
     columns = {name: slice(end - size, end) for name, size, end in zip(ports, sizes, ends)}
     visualizer = None
@@ -139,7 +151,7 @@ def MakeTwinHarness(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
                                     plant_options.loop_model)
     diagram = builder.Build()
     diagram.set_name("sp7_simulation")
-    return TwinHarness(diagram, twin, logger, columns, visualizer)
+    return TwinHarness(diagram, twin, logger, columns, visualizer, peaks)
 
 
 def _stops(duration: float, dt: float | None) -> np.ndarray:
@@ -211,4 +223,4 @@ def simulate_twin(vehicle_motion: np.ndarray, mca_params: ClassicalMcaParams,
         hmd_pose=logs["hmd_pose"], hmd_tracking=logs["hmd_tracking"][:, 0],
         view_error=logs["view_error"],
         simulated_s=duration, wall_time_s=done - built, build_time_s=built - start,
-        mpc=_mpc_summary(parts.twin))
+        mpc=_mpc_summary(parts.twin), peaks=parts.run_peaks(context))
