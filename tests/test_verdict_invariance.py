@@ -60,3 +60,20 @@ def test_logged_at_the_mca_rate_the_logs_give_the_same_reference_peaks():
         assert summary["reference_peak_workspace_use_percent"][axis] == \
             pytest.approx(value, rel=1e-9, abs=1e-12)
     assert summary["peak_tilt_acceleration_deg_s2"]["pitch"] > 0.1   # the braking tilts
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.lists(st.floats(-0.6, 0.6), min_size=2, max_size=2), st.floats(-3.1, 3.1),
+       st.floats(0.5, 2.0), st.floats(-10.0, 10.0))
+def test_the_compiled_task_pose_is_drakes_roll_pitch_yaw(tilt, yaw, scale, seat):
+    """The kernel that judges every plant step against Drake's RollPitchYaw (an unnormalised
+    quaternion, any seat angle)."""
+    from pydrake.math import RollPitchYaw
+
+    from sp7_drake.twin.poses import task_pose_of_state
+
+    rpy = RollPitchYaw(tilt[0], tilt[1], yaw)
+    state = np.r_[scale * rpy.ToQuaternion().wxyz(), 0.1, -0.2, 0.4, seat]
+    pose = task_pose_of_state(state, 0, 7)
+    assert np.allclose(pose[0:3], [0.1, -0.2, 0.4], atol=0, rtol=0)
+    assert np.allclose(pose[3:6], [tilt[0], tilt[1], yaw + seat], atol=1e-12)

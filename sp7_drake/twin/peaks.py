@@ -13,14 +13,13 @@ prescribed one judges a run commanded inside a smaller one).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from sp7_drake.mca.params import ClassicalMcaParams, box_bounds, neutral_pose
 from sp7_drake.mca.summary import room_use
+from sp7_drake.twin.poses import task_pose_of_state
 
 MCA_PEAKS = 20     # tilt, rate, peak |rate|, peak |acceleration| (2 each), pose min, max (6)
 PLANT_PEAKS = 26   # peak |torque|, peak |speed| (7 each), true pose min, max (6 each)
@@ -41,22 +40,6 @@ def widened(pose_range: np.ndarray, pose: np.ndarray) -> np.ndarray:
     """(min (6), max (6)) of pose_range (12) widened to hold pose (6)."""
     return np.concatenate((np.minimum(pose_range[0:6], pose),
                            np.maximum(pose_range[6:12], pose)))
-
-
-@njit(cache=True)
-def task_pose_of_state(state: np.ndarray, quaternion_start: int, seat_start: int) -> np.ndarray:
-    """The task pose (6) [m, rad] of a plant state: the platform's position, roll-pitch-yaw of
-    its quaternion (w, x, y, z; the platform never nears pitch +-90 deg, where these formulas
-    lose precision), yaw = the hexapod's yaw + the seat joint angle (as forward kinematics
-    reports it; sp7_drake.twin.poses for logged states, through Drake's RollPitchYaw)."""
-    q = state[quaternion_start:quaternion_start + 4]
-    w, x, y, z = q / np.sqrt(np.sum(q * q))
-    out = np.empty(6)
-    out[0:3] = state[quaternion_start + 4:quaternion_start + 7]
-    out[3] = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    out[4] = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-    out[5] = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)) + state[seat_start]
-    return out
 
 
 @njit(cache=True)

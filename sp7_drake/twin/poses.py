@@ -2,24 +2,42 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
+from numba import njit
 from pydrake.math import RollPitchYaw
 
 
 def task_poses_from_states(plant, states: np.ndarray) -> np.ndarray:
     """(K, 6) task poses from (K, nx) plant states: the platform's position in W [m] and
-    RollPitchYaw [rad], with yaw = the hexapod's yaw + the seat joint angle (as FK reports)."""
-    platform = plant.GetBodyByName("platform")
-    q0 = platform.floating_positions_start()
+    roll-pitch-yaw [rad], with yaw = the hexapod's yaw + the seat joint angle (as FK reports)."""
+    q0 = plant.GetBodyByName("platform").floating_positions_start()
     seat = plant.GetJointByName("seat_yaw").position_start()
+    return _task_poses(np.ascontiguousarray(states, dtype=np.float64), q0, seat)
+
+
+@njit(cache=True)
+def _task_poses(states: np.ndarray, quaternion_start: int, seat_start: int) -> np.ndarray:
     out = np.empty((states.shape[0], 6))
-    for k, x in enumerate(states):
-        quaternion = x[q0:q0 + 4] / np.linalg.norm(x[q0:q0 + 4])
-        rpy = RollPitchYaw(Quaternion(quaternion)).vector()
-        out[k, 0:3] = x[q0 + 4:q0 + 7]
-        out[k, 3:5] = rpy[0:2]
-        out[k, 5] = rpy[2] + x[seat]
+    for k in range(states.shape[0]):
+        out[k] = task_pose_of_state(states[k], quaternion_start, seat_start)
+    return out
+
+
+@njit(cache=True)
+def task_pose_of_state(state: np.ndarray, quaternion_start: int, seat_start: int) -> np.ndarray:
+    """The task pose (6) [m, rad] of a plant state: the platform's position, roll-pitch-yaw of
+    its quaternion (w, x, y, z; Drake's RollPitchYaw to 1e-15 away from pitch +-90 deg, which
+    the platform never nears), yaw = the hexapod's yaw + the seat joint angle. Compiled: the
+    twin judges every plant step with it (sp7_drake.twin.peaks)."""
+    q = state[quaternion_start:quaternion_start + 4]
+    w, x, y, z = q / np.sqrt(np.sum(q * q))
+    out = np.empty(6)
+    out[0:3] = state[quaternion_start + 4:quaternion_start + 7]
+    out[3] = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    out[4] = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    out[5] = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)) + state[seat_start]
     return out
 
 
