@@ -6,8 +6,12 @@ trajectory, an MCA or pipeline YAML, an option value) with text that has broken 
 before: overflowing numbers (1e309, a 5,000-digit number), values near the float maximum,
 NaN, empty fields, decimal commas, binary bytes, deleted, doubled or shuffled lines, time
 bases that collapse (t near 1e15) or span a day, YAML tags, duplicate keys, deep nesting,
-integers beyond 64 bits. Every command runs in this process (sp7_drake.cli.main.main) into
-a fresh output path, and is counted as
+integers beyond 64 bits; and the degenerate classes: time bases of two samples, 10 ms, a GHz
+grid, subnormal steps or hour-long gaps, YAML nested past the bound in block or flow style,
+constructor tags, NUL bytes in paths, sweep ranges beyond a float, a geometry that cannot
+reach the box, malformed scheduler addresses, a foreign owner marker, special files (FIFO,
+/dev/zero, a folder) and a zip member beyond the size bound. Every command runs in this
+process (sp7_drake.cli.main.main) into a fresh output path, and is counted as
 
 - accepted: exit 0 (the mutation left a valid input);
 - rejected cleanly: exit 2 with one "error: ..." message and no traceback;
@@ -24,6 +28,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import os
 import pathlib
 import random
 import shutil
@@ -31,6 +36,7 @@ import sys
 import tempfile
 import time
 import traceback
+import zipfile
 
 import numpy as np
 
@@ -147,6 +153,7 @@ def attacks(folder: pathlib.Path, count: int, rng: random.Random):
     sweep_yaml = SMALL_SWEEP
     run_dir = folder / "run"
     run_one(["mca", "--scenario", "braking", "--out", str(run_dir)])
+    zip_bomb = _zip_bomb(folder)
     n = 0
 
     def write(text: str, suffix: str) -> pathlib.Path:
@@ -215,9 +222,116 @@ def attacks(folder: pathlib.Path, count: int, rng: random.Random):
                                    str(trajectory), "--seed", rng.choice(
                                        ("9223372036854775808", "-1", "1e3", value)),
                                    "--out", str(o)], o
+        yield from degenerate_attacks(folder, rng, write, out, repo, zip_bomb)
 
 
-TARGETS = 14
+DEGENERATE_TIMES = ("two samples", "10 ms", "1 GHz grid", "subnormal steps", "long gap",
+                    "three rows over 600 s")
+
+
+def _degenerate_motion(kind: str, rng: random.Random) -> str:
+    """A motion CSV whose time base is degenerate in the way named by kind."""
+    if kind == "two samples":
+        t = [0.0, rng.uniform(1e-4, 0.015)]
+    elif kind == "10 ms":
+        t = list(np.linspace(0.0, rng.uniform(0.001, 0.0159), rng.randint(3, 20)))
+    elif kind == "1 GHz grid":
+        t = list(np.arange(rng.randint(3, 3000)) * rng.choice((1e-9, 1e-12, 1e-7)))
+    elif kind == "subnormal steps":
+        t = list(np.arange(rng.randint(3, 50)) * 5e-324)
+    elif kind == "long gap":
+        gap = rng.choice((10.5, 60.0, 3600.0, 4 * 3600.0 - 10))
+        t = list(np.arange(50) * 0.01) + list(0.49 + gap + np.arange(50) * 0.01)
+    else:
+        t = [0.0, 300.0, 600.0]
+    rows = ["t,fx,fy,fz,wx,wy,wz"] + [f"{x!r},0,0,9.80665,0,0,0" for x in t]
+    return "\n".join(rows) + "\n"
+
+
+DEEP_YAML = {"block list": lambda n: "- " * n + "x\n",
+             "block keys": lambda n: "? " * n + "x\n",
+             "flow": lambda n: "[" * n + "]" * n + "\n",
+             "indented": lambda n: "".join("  " * k + f"k{k}:\n" for k in range(n)) + "  " * n
+             + "x: 1\n"}
+HOSTILE_TAGS = ("!!python/name:os.system", "!!python/object/apply:os.system ['true']",
+                "!!binary aGVsbG8=", "!!set {a: null}", "!!timestamp 2001-12-14", "!custom")
+SCHEDULERS = ("tcp://::::", "tcp://host", "tcp://h:99999", "tcp://h:0", "http://h:8786",
+              "tcp://h:1/x", "tcp://a@h:1", "tcp://[::1", "tcp://" + "h" * 300 + ":1")
+
+
+def degenerate_attacks(folder: pathlib.Path, rng: random.Random, write, out, repo, zip_bomb):
+    """(name, argv, out path) of one attack per degenerate class: time bases, deep YAML,
+    constructor tags, NUL bytes in paths, float-overflowing ranges, an unreachable geometry,
+    scheduler addresses, a foreign owner marker, special files and an oversized zip member."""
+    kind = rng.choice(DEGENERATE_TIMES)
+    f = write(_degenerate_motion(kind, rng), ".csv")
+    o = out()
+    yield f"time base: {kind}", [rng.choice(("mca", "simulate")), str(f), "--out", str(o)], o
+    style = rng.choice(sorted(DEEP_YAML))
+    f = write(DEEP_YAML[style](rng.randint(201, 2000)), ".yaml")
+    o = out()
+    option = rng.choice(("--params", "--perception"))
+    yield f"deep yaml: {style}", ["mca", "--scenario", "braking", option, str(f),
+                                  "--out", str(o)], o
+    f = write(f"design: grid\nrun: mca\nmotions: [{rng.choice(HOSTILE_TAGS)} braking]\n"
+              "factors:\n  - field: abstraction.surge.intensity\n    values: [40]\n", ".yaml")
+    o = out()
+    yield "yaml tag", ["sweep", str(f), "--workers", "1", "--out", str(o)], o
+    f = write('design: grid\nrun: mca\nmca_params: "a\\0b.yaml"\nmotions: ["c\\0d.csv"]\n'
+              "factors:\n  - field: abstraction.surge.intensity\n    values: [40]\n", ".yaml")
+    o = out()
+    yield "nul in a yaml path", ["sweep", str(f), "--workers", "1", "--out", str(o)], o
+    low = -rng.choice((1e308, 1.7976931348623157e308, 9e307))
+    f = write("design: random\nrun: mca\nsamples: 2\nmotions: [braking]\nfactors:\n"
+              "  - field: mca.translational.surge.highpass_poles_rad_s[0]\n"
+              f"    range: [{low!r}, {-low!r}]\n", ".yaml")
+    o = out()
+    yield "sweep range beyond a float", ["sweep", str(f), "--workers", "1", "--out", str(o)], o
+    geometry = write(f"home_height_m: {rng.choice((2, 10, 1e3))}\n", ".yaml")
+    text = (repo / "diagrams" / "sp7_full.yaml").read_text()
+    text = text.replace("../params/sp7_geometry.yaml", str(geometry))
+    f = write(text.replace("../params/", str(repo / "params") + "/"), ".yaml")
+    o = out()
+    yield "unreachable geometry", ["simulate", str(f), "--scenario", "braking", "--duration",
+                                   "0.5", "--out", str(o)], o
+    sweep = write(SMALL_SWEEP, ".yaml")
+    o = out()
+    yield "scheduler address", ["sweep", str(sweep), "--scheduler", rng.choice(SCHEDULERS),
+                                "--out", str(o)], o
+    o = out()
+    o.mkdir()
+    (o / ".sp7-run").write_bytes(rng.choice((b"\xff\xfe", b"mca\xff", b"\x00" * 100,
+                                             b"m" * 10_000)))
+    (o / "theirs.txt").write_text("not sp7's")
+    yield "foreign owner marker", ["mca", "--scenario", "braking", "--out", str(o)], o
+    fifo = folder / f"fifo_{rng.randrange(10**9)}"
+    os.mkfifo(fifo)
+    special = rng.choice(("/dev/zero", "/dev/null", str(fifo), str(folder)))
+    o = out()
+    yield "special file", rng.choice((["mca", special], ["replay", special],
+                                      ["mca", "--scenario", "braking", "--params", special],
+                                      ["ik", special])) + ["--out", str(o)], o
+    o = out()
+    yield "zip member beyond the bound", ["mca", str(zip_bomb), "--format",
+                                          rng.choice(("phyphox", "sensor-logger")),
+                                          "--out", str(o)], o
+
+
+def _zip_bomb(folder: pathlib.Path) -> pathlib.Path:
+    """A zip of about 0.3 MB whose one CSV member declares (and holds) 257 MB."""
+    from sp7_drake.bounded_read import MAX_INPUT_BYTES
+
+    path = folder / "bomb.zip"
+    block = b"0" * (1 << 20)
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for name in ("Accelerometer.csv", "Gyroscope.csv"):
+            with z.open(name, "w", force_zip64=True) as member:
+                for _ in range(MAX_INPUT_BYTES // len(block) + 1):
+                    member.write(block)
+    return path
+
+
+TARGETS = 14 + 10
 
 
 def run_one(argv: list[str]) -> tuple[int | None, str]:
@@ -234,18 +348,32 @@ def run_one(argv: list[str]) -> tuple[int | None, str]:
     return code, err.getvalue()
 
 
-def run_attacks(count: int, seed: int = 0, keep: pathlib.Path | None = None):
+def _snapshot(path: pathlib.Path):
+    """What is at path: None, a file's bytes, or a folder's names and bytes."""
+    if not path.exists():
+        return None
+    if path.is_file():
+        return path.read_bytes()
+    return sorted((p.name, p.read_bytes() if p.is_file() else None) for p in path.iterdir())
+
+
+def run_attacks(count: int, seed: int = 0, keep: pathlib.Path | None = None,
+                seconds: dict | None = None):
     """(counts, crashes) of count attacks per target; crashes lists (target, argv, last
-    line of the error)."""
+    line of the error); seconds, if given, gets the longest run of each target [s]."""
     rng = random.Random(seed)
+    seconds = {} if seconds is None else seconds
     counts = {"accepted": 0, "rejected cleanly": 0, "crash": 0, "outputs touched": 0}
     crashes = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = pathlib.Path(tmp) if keep is None else keep
         folder.mkdir(parents=True, exist_ok=True)
         for name, argv, out in attacks(folder, count, rng):
-            before = sorted(p.name for p in folder.iterdir())
+            before, out_before = sorted(p.name for p in folder.iterdir()), _snapshot(out)
+            started = time.perf_counter()
             code, err = run_one(argv)
+            seconds[name.split(":")[0]] = max(seconds.get(name.split(":")[0], 0.0),
+                                              time.perf_counter() - started)
             after = sorted(p.name for p in folder.iterdir())
             if code == 0:
                 counts["accepted"] += 1
@@ -254,7 +382,7 @@ def run_attacks(count: int, seed: int = 0, keep: pathlib.Path | None = None):
             counts["rejected cleanly" if clean else "crash"] += 1
             if not clean:
                 crashes.append((name, argv, err.strip().splitlines()[-1:] or [f"exit {code}"]))
-            if out.exists() or before != after:
+            if _snapshot(out) != out_before or before != after:
                 counts["outputs touched"] += 1
     return counts, crashes
 
@@ -267,10 +395,13 @@ def main(argv: list[str] | None = None) -> int:
                         help="generate the attacks in this folder and keep them")
     args = parser.parse_args(argv)
     start = time.perf_counter()
-    counts, crashes = run_attacks(args.attacks, args.seed, args.keep)
+    seconds: dict[str, float] = {}
+    counts, crashes = run_attacks(args.attacks, args.seed, args.keep, seconds)
     total = sum(v for k, v in counts.items() if k != "outputs touched")
     print(f"{total} attacks on {TARGETS} targets in {time.perf_counter() - start:.0f} s: "
           + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    slowest = sorted(seconds.items(), key=lambda item: -item[1])[:3]
+    print("longest runs: " + ", ".join(f"{name} {s:.1f} s" for name, s in slowest))
     for name, argv_, last in crashes[:10]:
         print(f"crash: {name}: {' '.join(argv_)[:160]} -> {last[0][:200]}")
     return 1 if counts["crash"] or counts["outputs touched"] else 0

@@ -18,6 +18,9 @@ from typing import Any, TypeVar
 
 import yaml
 
+from sp7_drake.bounded_read import read_bounded
+from sp7_drake.input_errors import InputFileError
+
 T = TypeVar("T")
 
 
@@ -70,16 +73,22 @@ def _field_types(schema: type) -> dict[str, Any]:
     return {f.name: hints[f.name] for f in dataclasses.fields(schema)}
 
 
-_STANDARD_TAG = "tag:yaml.org,2002:"
+_STANDARD_TAGS = frozenset(f"tag:yaml.org,2002:{kind}" for kind in
+                           ("str", "int", "float", "bool", "null", "seq", "map"))
+"""The YAML tags a parameter file may carry (explicit or resolved): YAML's own scalar, list
+and mapping kinds, never a constructor tag such as !!python/name."""
 MAX_YAML_DEPTH = 200
-"""Deepest YAML nesting read [levels]: every schema here nests a few levels."""
+"""Deepest YAML nesting read [levels], block and flow style alike: every schema here nests a
+few levels."""
+MAX_YAML_BYTES = 256 * 1024
+"""Largest parameter file read [bytes]: the shipped ones are below 10 kB."""
 
 
 def _walk(node: yaml.Node, schema: Any, prefix: str, lines: dict[str, int],
           problems: list[Problem]) -> None:
     """Record the line of every key and report keys the schema does not know, keys given
     twice, tags other than YAML's own and integers beyond 64 bits."""
-    if not node.tag.startswith(_STANDARD_TAG):
+    if node.tag not in _STANDARD_TAGS:
         problems.append(Problem(prefix or "<root>", f"unknown YAML tag {node.tag!r}"))
         lines.setdefault(prefix or "<root>", node.start_mark.line + 1)
         return
@@ -152,17 +161,22 @@ def _walk(node: yaml.Node, schema: Any, prefix: str, lines: dict[str, int],
 
 
 def _nesting(text: str) -> int:
-    """An upper bound of the flow nesting of a YAML text (brackets and braces; block nesting
-    is bounded by the indentation, which the line length limits)."""
+    """The deepest nesting of lists and mappings in a YAML text, block and flow style alike,
+    counted on the parser's events (which nest without recursion, unlike the composer), up to
+    the first syntax error (which the composer then reports)."""
     depth = deepest = 0
-    for ch in text:
-        if ch in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif ch in "]}":
-            depth = max(depth - 1, 0)
-    indent = max((len(line) - len(line.lstrip(" ")) for line in text.splitlines()), default=0)
-    return max(deepest, indent // 2)
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, yaml.CollectionStartEvent):
+                depth += 1
+                deepest = max(deepest, depth)
+                if deepest > MAX_YAML_DEPTH:
+                    break
+            elif isinstance(event, yaml.CollectionEndEvent):
+                depth -= 1
+    except yaml.YAMLError:
+        pass
+    return deepest
 
 
 def load_typed(path: str | pathlib.Path, schema: type[T], *, defaults: T | None = None,
@@ -179,9 +193,9 @@ def load_typed(path: str | pathlib.Path, schema: type[T], *, defaults: T | None 
     path = pathlib.Path(path)
     source = str(path)
     try:
-        raw = path.read_bytes()
-    except OSError as e:
-        raise ParameterError(source, [Problem("<file>", f"cannot be read: {e.strerror}")]) from e
+        raw = read_bounded(path, MAX_YAML_BYTES)
+    except InputFileError as e:
+        raise ParameterError(source, [Problem("<file>", f"cannot be read: {e.reason}")]) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
@@ -208,7 +222,7 @@ def load_typed(path: str | pathlib.Path, schema: type[T], *, defaults: T | None 
     try:
         value = yaml_load_typed(schema=schema, data=text or "{}", defaults=base) \
             if root is not None else base
-    except (RuntimeError, ValueError, TypeError) as e:
+    except (RuntimeError, ValueError, TypeError, yaml.YAMLError) as e:
         raise ParameterError(source, [Problem("<root>", str(e))], lines) from e
     if validate is not None:
         problems = validate(value)

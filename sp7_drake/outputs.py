@@ -8,6 +8,7 @@ import math
 import os
 import pathlib
 import shutil
+import stat
 import tempfile
 from collections.abc import Iterator
 
@@ -30,6 +31,18 @@ class OutputError(ValueError):
     """An output destination that cannot be used (the message names it and why)."""
 
 
+def owner_of(folder: pathlib.Path) -> str | None:
+    """The command named by folder's owner file, or None when there is no readable one (a
+    missing, special, oversized or non-UTF-8 marker is no sp7 command's)."""
+    marker = folder / OWNER_FILE
+    try:
+        if not stat.S_ISREG(os.lstat(marker).st_mode) or os.lstat(marker).st_size > 64:
+            return None
+        return marker.read_bytes().decode("utf-8").strip() or None
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
 def check_output_folder(out_dir: str | pathlib.Path, owner: str, force: bool = False) -> None:
     """Refuse, before any work, an out_dir that cannot become this command's folder: a file
     on its path, or a non-empty folder that `sp7 <owner>` did not write (unless force)."""
@@ -39,8 +52,7 @@ def check_output_folder(out_dir: str | pathlib.Path, owner: str, force: bool = F
             raise OutputError(f"--out {out_dir}: {folder} exists and is not a folder")
     if not out_dir.is_dir() or force or not any(out_dir.iterdir()):
         return
-    marker = out_dir / OWNER_FILE
-    written_by = marker.read_text().strip() if marker.is_file() else None
+    written_by = owner_of(out_dir)
     if written_by != owner:
         by = f"`sp7 {written_by}`" if written_by else "something other than sp7"
         raise OutputError(f"--out {out_dir} holds files written by {by}; give an empty or "

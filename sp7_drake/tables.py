@@ -28,6 +28,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from sp7_drake.bounded_read import MAX_INPUT_BYTES, checked_size, read_bounded
 from sp7_drake.input_errors import MotionInputError
 
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")  # ASCII digits only
@@ -67,6 +68,7 @@ def _unreadable(path, e: OSError) -> MotionInputError:
 def header_cells(path, delimiter: str | None = None) -> tuple[list[str], int]:
     """The cells of a file's first non-blank line (stripped of spaces and quotes; delimiter
     sniffed unless given) and its line number, reading no further."""
+    checked_size(path, MAX_INPUT_BYTES, MotionInputError)
     try:
         with open(path, encoding="utf-8-sig", errors="replace") as f:
             for number, line in enumerate(f, start=1):
@@ -80,11 +82,7 @@ def header_cells(path, delimiter: str | None = None) -> tuple[list[str], int]:
 
 
 def _read_text(path) -> str:
-    try:
-        with open(path, "rb") as f:
-            raw = f.read()
-    except OSError as e:
-        raise _unreadable(path, e) from None
+    raw = read_bounded(path, MAX_INPUT_BYTES, MotionInputError)
     if raw.startswith(codecs.BOM_UTF8):
         raw = raw[len(codecs.BOM_UTF8) :]
     try:

@@ -36,6 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     # SIGTERM unwinds like Ctrl-C, so that no staging folder or half-written file stays.
     previous = signal.signal(signal.SIGTERM, _terminate)
+    _terminated.clear()
     try:
         return HANDLERS[args.command](args)
     except bad_input_errors() as e:
@@ -45,11 +46,22 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{e.filename}: " if e.filename else ""
         print(f"error: cannot write: {where}{e.strerror or e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except Exception:
+        # A SystemExit raised inside a library's callback (matplotlib's, numpy's) may come
+        # out as another exception: once SIGTERM arrived, the run ends as terminated.
+        if _terminated:
+            return 128 + _terminated[0]
+        raise
     finally:
         signal.signal(signal.SIGTERM, previous)
 
 
+_terminated: list[int] = []
+"""The signal that ended the run, once one arrived."""
+
+
 def _terminate(signum, _frame):
+    _terminated.append(signum)
     raise SystemExit(128 + signum)
 
 

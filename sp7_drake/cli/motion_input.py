@@ -208,7 +208,7 @@ def load_motion(path: pathlib.Path, args, fs: float, *, fmt: str | None = None,
     from sp7_drake.motion.plausibility import warnings_of
     from sp7_drake.motion.readers import read_recording
     from sp7_drake.motion.recording import to_raw_motion
-    from sp7_drake.motion.signal import resample
+    from sp7_drake.motion.signal import check_runnable, resample
 
     if fmt is not None and args.format is None and not args.columns:
         args = argparse.Namespace(**{**vars(args), "format": fmt})
@@ -225,6 +225,7 @@ def load_motion(path: pathlib.Path, args, fs: float, *, fmt: str | None = None,
         print(f"warning: {recording.source}: {warning}", file=sys.stderr)
     raw = excerpt(to_raw_motion(recording), args.start, args.end)
     gap = args.max_gap if args.max_gap is not None else max_gap_s
+    check_runnable(raw, fs)
     signal = resample(raw, fs, max_gap_s=gap)
     line = gap_line(signal)
     if line:

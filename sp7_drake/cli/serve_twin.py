@@ -112,8 +112,8 @@ def run(args) -> int:
               file=sys.stderr)
     meshcat = None
     if args.meshcat:
-        from pydrake.geometry import StartMeshcat
-        meshcat = StartMeshcat()
+        from sp7_drake.cli.simulate import start_meshcat
+        meshcat = start_meshcat(announce=True)
     options = ServeOptions(bind=bind, duration_s=args.duration, watchdog_s=args.watchdog,
                            scheduling=f"SCHED_FIFO {REALTIME_PRIORITY}" if args.realtime
                            else "normal")

@@ -267,7 +267,7 @@ def run(args) -> int:
             stage.write_text(meshcat.StaticHtml())
         print(f"wrote the replay {args.html} (open it in a browser)")
     if args.meshcat and sys.stdin.isatty():
-        input(f"the replay is at {meshcat.web_url()} (use its animation controls); "
+        input(f"the replay is at {meshcat_url(meshcat)} (use its animation controls); "
               "press Enter to stop serving ")
     v = summary["view_error"]
     if v["tracker"] and v["fk"]:
@@ -307,27 +307,41 @@ def _tuner(meshcat, built, start, args):
     return MeshcatTuner(meshcat, built, start, folder)
 
 
+_FRONTS: dict[int, object] = {}
+"""The validating fronts of the Meshcats started for a live view (by id of the Meshcat)."""
+
+
 def start_meshcat(announce: bool):
-    """A Meshcat on loopback. Drake's Meshcat always serves (it is how it records), so for a
-    replay file alone (announce False) its log line with the URL is silenced and nothing is
-    printed; with announce the URL is printed for the live view."""
+    """A Meshcat on loopback. Drake's Meshcat always serves (it is how it records); its own
+    log line with its URL is silenced. With announce (a live view) the page is offered
+    through the validating front of sp7_drake.meshcat_front, whose URL is printed: a
+    malformed browser message cannot end the run. For a replay file alone nothing is
+    announced."""
     import logging
 
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    params = MeshcatParams()
-    params.host = "127.0.0.1"
+    from sp7_drake.meshcat_front import GuardedMeshcat
+
     logger = logging.getLogger("drake")
     level = logger.level
-    if not announce:
-        logger.setLevel(logging.WARNING)
+    logger.setLevel(logging.WARNING)
     try:
-        meshcat = Meshcat(params)
+        if not announce:
+            params = MeshcatParams()
+            params.host, params.port = "127.0.0.1", 0
+            return Meshcat(params)
+        front = GuardedMeshcat()
     finally:
         logger.setLevel(level)
-    if announce:
-        print(f"live view: {meshcat.web_url()}", flush=True)
-    return meshcat
+    _FRONTS[id(front.meshcat)] = front
+    print(f"live view: {front.web_url()}", flush=True)
+    return front.meshcat
+
+
+def meshcat_url(meshcat) -> str:
+    """The URL to open for a Meshcat of start_meshcat (its front's)."""
+    return _FRONTS[id(meshcat)].web_url()
 
 
 def _add_diagram_parser(subparsers) -> argparse.ArgumentParser:

@@ -110,11 +110,17 @@ def run(args) -> int:
     from sp7_drake.mca.params import ClassicalMcaParams
     from sp7_drake.outputs import OWNER_FILE
     from sp7_drake.sweep.report import write_plots, write_results
-    from sp7_drake.sweep.runner import SchedulerError, connect, finished, run_cases
+    from sp7_drake.sweep.runner import (SchedulerError, check_address, connect, finished,
+                                        run_cases)
     from sp7_drake.sweep.spec import load_sweep
 
     if not 1 <= args.workers <= 256:
         raise ArgumentError(f"--workers must lie in [1, 256], got {args.workers}")
+    if args.scheduler is not None:
+        try:
+            check_address(args.scheduler)
+        except SchedulerError as e:
+            raise ArgumentError(str(e)) from None
     spec = load_sweep(args.sweep)
     folder = args.sweep.resolve().parent
     base = load_mca_params(folder / spec.mca_params) if spec.mca_params else ClassicalMcaParams()

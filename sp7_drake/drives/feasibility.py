@@ -147,6 +147,14 @@ def rate_map(legs, pose: np.ndarray) -> np.ndarray:
                             for j in range(6)])
 
 
+def unreachable_box_poses(params: ClassicalMcaParams, geometry: Sp7Geometry) -> np.ndarray:
+    """(U, 6) the poses of box_poses(params) that the mechanism of geometry cannot reach
+    (empty when the whole box is reachable at its corners, faces and centre)."""
+    poses = box_poses(params)
+    _, status = inverse_kinematics(leg_vectors(geometry), poses)
+    return poses[np.any(status != REACHABLE, axis=1)]
+
+
 def drive_demand(params: ClassicalMcaParams, geometry: Sp7Geometry,
                  actuators: ActuatorParams, options: PlantOptions = PlantOptions()
                  ) -> DriveDemand:

@@ -38,6 +38,7 @@ import xml.etree.ElementTree as ElementTree
 
 import numpy as np
 
+from sp7_drake.bounded_read import read_bounded
 from sp7_drake.input_errors import InputFileError, MotionInputError
 from sp7_drake.motion.options import ReadOptions
 from sp7_drake.motion.recording import Recording, vehicle_recording
@@ -47,6 +48,8 @@ from sp7_drake.units import DEG, FOOT
 DEFAULT_PROTOCOL = pathlib.Path(__file__).resolve().parents[1] / "data" / \
     "flightgear_sp7_motion.xml"
 
+MAX_PROTOCOL_BYTES = 1024 * 1024
+"""Largest protocol XML read [bytes] (FlightGear's own are a few kB)."""
 TIME_NODES = ("/sim/time/elapsed-sec", "/sim/time/steady-clock-sec")
 FORCE_NODES = tuple(f"/accelerations/pilot/{a}-accel-fps_sec" for a in "xyz")
 ATTITUDE_NODES = ("/orientation/roll-deg", "/orientation/pitch-deg", "/orientation/heading-deg")
@@ -84,11 +87,10 @@ class Protocol:
 
 def _xml_root(path: str | os.PathLike) -> ElementTree.Element:
     """The root element of an XML file (Raises ProtocolError naming the file)."""
+    raw = read_bounded(path, MAX_PROTOCOL_BYTES, ProtocolError)
     try:
-        root = ElementTree.parse(path).getroot()
-    except FileNotFoundError:
-        raise ProtocolError(path, None, "file not found") from None
-    except (ElementTree.ParseError, OSError) as e:
+        root = ElementTree.fromstring(raw)
+    except (ElementTree.ParseError, ValueError) as e:
         raise ProtocolError(path, None, f"not a readable XML file: {e}") from None
     return root
 

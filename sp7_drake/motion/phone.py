@@ -40,6 +40,7 @@ import zlib
 
 import numpy as np
 
+from sp7_drake.bounded_read import MAX_INPUT_BYTES, checked_size
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.options import AUTO_MOUNT, ReadOptions, mount_rotation
 from sp7_drake.motion.recording import Recording, vehicle_recording
@@ -71,19 +72,40 @@ def _header(path: pathlib.Path) -> list[str]:
     return header_cells(path)[0]
 
 
+def _unpack(path: pathlib.Path, archive: zipfile.ZipFile, member: zipfile.ZipInfo,
+            target: pathlib.Path) -> None:
+    """Copy one member to target, refused once it unpacks to more bytes than it declares
+    (a forged header) or than MAX_INPUT_BYTES."""
+    limit = min(member.file_size, MAX_INPUT_BYTES)
+    written = 0
+    with archive.open(member) as source, open(target, "wb") as sink:
+        while chunk := source.read(1 << 20):
+            written += len(chunk)
+            if written > limit:
+                raise MotionInputError(f"{path}:{member.filename}", None, "unpacks to more "
+                                       f"than the {limit:,} bytes it declares")
+            sink.write(chunk)
+
+
 def export_files(path: pathlib.Path, folder: pathlib.Path) -> list[pathlib.Path]:
     """The CSV files of a phyphox export: the file itself, a folder's, or a zip's (extracted
     into folder)."""
+    checked_size(path, MAX_INPUT_BYTES, MotionInputError, allow_directory=True)
     if path.is_dir():
         return sorted(p for p in path.rglob("*.csv") if "meta" not in p.parts)
     if zipfile.is_zipfile(path):
         try:
             with zipfile.ZipFile(path) as z:
-                names = [n for n in z.namelist() if n.endswith(".csv") and
-                         not n.startswith("meta/")]
-                for name in names:
-                    target = folder / pathlib.Path(name).name
-                    target.write_bytes(z.read(name))
+                members = [m for m in z.infolist() if m.filename.endswith(".csv") and
+                           not m.filename.startswith("meta/")]
+                names = [m.filename for m in members]
+                declared = sum(m.file_size for m in members)
+                if declared > MAX_INPUT_BYTES:
+                    raise MotionInputError(path, None, f"its CSV members unpack to {declared:,} "
+                                           f"bytes: more than the {MAX_INPUT_BYTES:,} bytes an "
+                                           "input is read up to")
+                for member in members:
+                    _unpack(path, z, member, folder / pathlib.Path(member.filename).name)
         except (zipfile.BadZipFile, zlib.error, RuntimeError, NotImplementedError, EOFError,
                 OSError, ValueError) as e:  # ValueError: e.g. a member name not UTF-8
             raise MotionInputError(path, None, f"cannot unpack the zip: {e}") from None

@@ -54,11 +54,13 @@ Reading rules: ``sp7_drake.tables``.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from collections.abc import Callable
 
 import numpy as np
 
+from sp7_drake.bounded_read import MAX_INPUT_BYTES, checked_size
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.signal import KINEMATIC_COLUMNS, MOTION_COLUMNS, RawMotion
 from sp7_drake.tables import header_cells, read_table, repeated_rows
@@ -166,6 +168,10 @@ READERS: dict[str, Callable[[str | os.PathLike, ReadOptions], Recording]] = {
 }
 """Format name -> reader (path, options) -> Recording."""
 
+MIN_TIME_STEP_S = 1e-6
+"""Shortest median time step a recording may have [s]: no motion sensor samples above 1 MHz,
+and shorter steps lose their digits in a float time stamp."""
+
 FORMATS = tuple(READERS)
 """The motion formats, in the order the help lists them."""
 
@@ -183,7 +189,14 @@ def read_recording(path: str | os.PathLike, fmt: str = "native",
         reader = READERS[fmt]
     except (KeyError, TypeError):
         raise ValueError(f"unknown motion format {fmt!r}; known formats: {', '.join(READERS)}") from None
-    return with_reading_summary(from_first_sample(reader(path, options or ReadOptions())), fmt)
+    checked_size(path, MAX_INPUT_BYTES, MotionInputError, allow_directory=True)
+    recording = from_first_sample(reader(path, options or ReadOptions()))
+    step = float(np.median(np.diff(recording.t))) if len(recording.t) > 1 else math.inf
+    if not step >= MIN_TIME_STEP_S:
+        raise MotionInputError(path, None, f"the median time step is {step:.3g} s, a rate "
+                               f"above {1 / MIN_TIME_STEP_S:g} Hz: the time column is probably "
+                               "in other units (--units time=ms, us or iso)")
+    return with_reading_summary(recording, fmt)
 
 
 def read_motion(path: str | os.PathLike, fmt: str = "native",

@@ -28,6 +28,7 @@ import pathlib
 
 import numpy as np
 
+from sp7_drake.bounded_read import MAX_INPUT_BYTES, checked_size
 from sp7_drake.input_errors import MotionInputError
 from sp7_drake.motion.options import ReadOptions
 from sp7_drake.motion.phone import PHONE_DEFAULT_MOUNT, mount_check, read_export
@@ -59,6 +60,7 @@ def _platform(files: dict) -> str:
     meta = files.get("metadata.csv")
     if meta is None:
         return "unknown"
+    checked_size(meta, MAX_INPUT_BYTES, MotionInputError)
     try:
         with open(meta, newline="", encoding="utf-8-sig") as handle:
             rows = list(itertools.islice(csv.reader(handle), 2))

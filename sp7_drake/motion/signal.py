@@ -44,6 +44,14 @@ MAX_DURATION_S = 4 * 3600.0
 """Longest input resample() accepts [s]: 4 h, longer than any simulator session."""
 MAX_TAIL_S = 3600.0
 """Longest rest a run may append after its input [s]."""
+MAX_GAP_S = 10.0
+"""Longest step between two samples a run interpolates across [s]: beyond it the input
+holds no information about the motion in between, and a ramp of minutes (or hours) would be
+cued as if it had been measured. Such a file is refused; its parts can be run one by one with
+--start/--end."""
+MIN_SAMPLES = 3
+"""Fewest samples a run's resampled input may have (the cueing judge differences the signal
+twice)."""
 MAX_SAMPLES = 2_000_000
 """Most samples resample() makes (4 h at 125 Hz is 1.8 M; the MCA's logs of them take about
 0.3 GB), checked before anything is allocated."""
@@ -166,6 +174,28 @@ class MotionSignal:
 GAP_STEPS = 3.0
 """Default gap threshold, in median steps of the file: a step longer than 3 of its usual ones
 means samples are missing (jitter of a logger rarely reaches 2)."""
+
+
+def check_runnable(raw: RawMotion, fs: float) -> None:
+    """MotionInputError unless raw can be run at fs [Hz]: resampled, it holds at least
+    MIN_SAMPLES samples, and no step between its samples exceeds MAX_GAP_S."""
+    t = raw.t
+    span = float(t[-1] - t[0]) if t.size else 0.0
+    if not span <= MAX_DURATION_S:
+        raise MotionInputError(raw.source, None, f"spans {span:g} s; at most {MAX_DURATION_S:g} s "
+                               "(4 h) can be resampled (cut an excerpt with --start/--end)")
+    steps = np.diff(t)
+    if steps.size:
+        longest = int(np.argmax(steps))
+        if steps[longest] > MAX_GAP_S:
+            raise MotionInputError(raw.source, None, f"a gap of {steps[longest]:.6g} s "
+                                   f"without samples after t = {t[longest]:.6g} s: at most "
+                                   f"{MAX_GAP_S:g} s is interpolated (run the parts on either "
+                                   "side with --start/--end)")
+    if int(math.floor(span * fs * (1.0 + 4.0 * np.finfo(float).eps))) + 1 < MIN_SAMPLES:
+        raise MotionInputError(raw.source, None, f"spans {span:.3g} s: at {fs:g} Hz that is "
+                               f"fewer than the {MIN_SAMPLES} samples a run needs (at least "
+                               f"{(MIN_SAMPLES - 1) / fs:g} s)")
 
 
 def resample(raw: RawMotion, fs: float, max_gap_s: float | None = None) -> MotionSignal:

@@ -62,4 +62,29 @@ def folder_motion(run: pathlib.Path) -> tuple[np.ndarray, np.ndarray, np.ndarray
                                                             rtol=0, atol=1e-9):
         raise MotionInputError(vehicle_path, None, f"its {len(vehicle.t)} time stamps do not "
                                f"match the {len(table.data)} of {which}")
+    _check_judged_time_base(vehicle_path, vehicle.t)
     return vehicle.t, vehicle.values, poses, which
+
+
+MIN_JUDGED_STEP_S = 1e-4
+"""Shortest time step of a run the judge reads back [s] (10 kHz; runs log at 125 Hz)."""
+
+
+def _check_judged_time_base(path: pathlib.Path, t: np.ndarray) -> None:
+    """Refuse (MotionInputError) time stamps the judge cannot use: fewer than 3, steps
+    shorter than MIN_JUDGED_STEP_S or uneven by more than 1 %."""
+    from sp7_drake.input_errors import MotionInputError
+
+    if len(t) < 3:
+        raise MotionInputError(path, None, f"{len(t)} samples: the judge needs at least 3")
+    steps = np.diff(t)
+    step = float(np.median(steps))
+    if not step >= MIN_JUDGED_STEP_S:
+        raise MotionInputError(path, None, f"its median time step is {step:.3g} s: shorter "
+                               f"than the {MIN_JUDGED_STEP_S:g} s the judge reads")
+    uneven = np.flatnonzero(np.abs(steps - step) > 0.01 * step)
+    if uneven.size:
+        k = int(uneven[0])
+        raise MotionInputError(path, None, f"time step {float(steps[k]):.6g} s after t = "
+                               f"{float(t[k]):.6g} s; the judge needs the even grid of a run "
+                               f"(median step {step:.6g} s)")

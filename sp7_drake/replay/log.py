@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import pathlib
 
 import numpy as np
 
+from sp7_drake.bounded_read import read_bounded
 from sp7_drake.input_errors import InputFileError
 from sp7_drake.tables import check_cell
 
@@ -124,18 +124,7 @@ def _split_row(path: str, number: int, cells: list[str], has_epoch: bool):
 def read_controller_log(path: str | os.PathLike) -> ControllerLog:
     """The log at path (module docstring), or InputFileError naming the file and line."""
     shown = os.fspath(path)
-    file = pathlib.Path(path)
-    try:
-        if not file.is_file():
-            reason = "is a directory, not a file" if file.is_dir() else "file not found"
-            raise InputFileError(shown, None, reason)
-        size = file.stat().st_size
-        if size > MAX_BYTES:
-            raise InputFileError(shown, None, f"{size} bytes: larger than the {MAX_BYTES} "
-                                 "bytes a log is read up to")
-        raw = file.read_bytes()
-    except OSError as e:
-        raise InputFileError(shown, None, f"cannot read file: {e.strerror or e}") from None
+    raw = read_bounded(shown, MAX_BYTES)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:

@@ -12,6 +12,7 @@ import concurrent.futures
 import json
 import multiprocessing
 import pathlib
+import urllib.parse
 from collections.abc import Callable, Sequence
 
 from sp7_drake.outputs import json_safe, staged_file
@@ -46,15 +47,28 @@ def store(folder: pathlib.Path, result: dict) -> None:
         stage.write_text(json.dumps(json_safe(result), indent=2, allow_nan=False) + "\n")
 
 
+def check_address(address: str) -> None:
+    """SchedulerError unless address is tcp://HOST:PORT: a host name, an IPv4 address or an
+    [IPv6] one, and a port in 1-65535, nothing else."""
+    try:
+        parts = urllib.parse.urlsplit(address)
+        port = parts.port
+    except ValueError:
+        parts, port = urllib.parse.urlsplit(""), None
+    if (parts.scheme != "tcp" or not parts.hostname or port is None or not 0 < port < 65536
+            or parts.path or parts.query or parts.fragment or "@" in parts.netloc):
+        raise SchedulerError(f"--scheduler {address!r}: expected tcp://HOST:PORT (an [IPv6] "
+                             "host in brackets, a port in 1-65535)")
+
+
 def connect(address: str):
     """A dask.distributed Client of the scheduler at address (tcp://HOST:PORT)."""
     from distributed import Client
 
-    if not address.startswith("tcp://") or ":" not in address[6:]:
-        raise SchedulerError(f"--scheduler {address}: expected tcp://HOST:PORT")
+    check_address(address)
     try:
         return Client(address, timeout=f"{CONNECT_TIMEOUT_S}s", set_as_default=False)
-    except (OSError, TimeoutError) as e:
+    except (OSError, TimeoutError, ValueError) as e:
         raise SchedulerError(f"--scheduler {address}: no scheduler answers there "
                              f"({type(e).__name__}: {e})") from None
 

@@ -13,8 +13,10 @@ import dataclasses
 import hashlib
 import itertools
 import json
+import math
 import pathlib
 import re
+import sys
 
 import numpy as np
 
@@ -133,6 +135,9 @@ def _field_problems(i: int, factor: Factor, spec: SweepSpec) -> list[Problem]:
                                       not factor.range[0] < factor.range[1]):
         problems.append(Problem(f"{where}.range", f"needs [low, high] with low < high, "
                                 f"got {factor.range}"))
+    elif spec.design == "random" and not math.isfinite(factor.range[1] - factor.range[0]):
+        problems.append(Problem(f"{where}.range", f"high - low must be a finite number, got "
+                                f"{factor.range} (a range wider than {sys.float_info.max:.4g})"))
     levels = factor.values or factor.range
     if m_abs and any(not 0.0 <= v <= 100.0 for v in levels):
         problems.append(Problem(f"{where}.{wanted[0]}", "abstraction values lie in [0, 100]"))

@@ -83,9 +83,19 @@ def checked_drive_demand(parts: PipelineParts):
     """The drives' demand (sp7_drake.drives.feasibility) of the motion envelope the twin
     commands; ParameterError naming the MCA parameter file when the drives could not follow
     it."""
-    from sp7_drake.config import ParameterError
-    from sp7_drake.drives.feasibility import drive_demand
+    from sp7_drake.config import ParameterError, Problem
+    from sp7_drake.drives.feasibility import drive_demand, unreachable_box_poses
 
+    unreachable = unreachable_box_poses(parts.commanded_mca, parts.geometry)
+    if len(unreachable):
+        geometry = (str(parts.folder / parts.config.geometry)
+                    if parts.folder is not None and parts.config.geometry
+                    else "<built-in geometry>")
+        first = ", ".join(f"{v:.4g}" for v in unreachable[0])
+        raise ParameterError(geometry, [Problem("<geometry>", (
+            f"{len(unreachable)} poses of the MCA's workspace box are out of this mechanism's "
+            f"reach, e.g. ({first}) [m, rad] (home at {parts.geometry.home_height_m:g} m): "
+            "the box belongs to another geometry"))])
     demand = drive_demand(parts.commanded_mca, parts.geometry, parts.actuators,
                           parts.plant_options)
     problems = demand.problems()
