@@ -10,7 +10,8 @@ integers beyond 64 bits; and the degenerate classes: time bases of two samples, 
 grid, subnormal steps or hour-long gaps, YAML nested past the bound in block or flow style,
 constructor tags, NUL bytes in paths, sweep ranges beyond a float, a geometry that cannot
 reach the box, malformed scheduler addresses, a foreign owner marker, special files (FIFO,
-/dev/zero, a folder) and a zip member beyond the size bound. Every command runs in this
+/dev/zero, a folder), destinations that are a FIFO, a symbolic link or a name too long, and a
+zip member beyond the size bound. Every command runs in this
 process (sp7_drake.cli.main.main) into a fresh output path, and is counted as
 
 - accepted: exit 0 (the mutation left a valid input);
@@ -222,7 +223,7 @@ def attacks(folder: pathlib.Path, count: int, rng: random.Random):
                                    str(trajectory), "--seed", rng.choice(
                                        ("9223372036854775808", "-1", "1e3", value)),
                                    "--out", str(o)], o
-        yield from degenerate_attacks(folder, rng, write, out, repo, zip_bomb)
+        yield from degenerate_attacks(folder, rng, write, out, repo, zip_bomb, poses)
 
 
 DEGENERATE_TIMES = ("two samples", "10 ms", "1 GHz grid", "subnormal steps", "long gap",
@@ -259,10 +260,12 @@ SCHEDULERS = ("tcp://::::", "tcp://host", "tcp://h:99999", "tcp://h:0", "http://
               "tcp://h:1/x", "tcp://a@h:1", "tcp://[::1", "tcp://" + "h" * 300 + ":1")
 
 
-def degenerate_attacks(folder: pathlib.Path, rng: random.Random, write, out, repo, zip_bomb):
+def degenerate_attacks(folder: pathlib.Path, rng: random.Random, write, out, repo, zip_bomb,
+                       poses_file):
     """(name, argv, out path) of one attack per degenerate class: time bases, deep YAML,
     constructor tags, NUL bytes in paths, float-overflowing ranges, an unreachable geometry,
-    scheduler addresses, a foreign owner marker, special files and an oversized zip member."""
+    scheduler addresses, a foreign owner marker, special files, destinations that are a FIFO,
+    a symbolic link or too long a name, and an oversized zip member."""
     kind = rng.choice(DEGENERATE_TIMES)
     f = write(_degenerate_motion(kind, rng), ".csv")
     o = out()
@@ -311,6 +314,19 @@ def degenerate_attacks(folder: pathlib.Path, rng: random.Random, write, out, rep
     yield "special file", rng.choice((["mca", special], ["replay", special],
                                       ["mca", "--scenario", "braking", "--params", special],
                                       ["ik", special])) + ["--out", str(o)], o
+    kind = rng.choice(("fifo", "symlink", "dangling symlink", "long name"))
+    if kind == "fifo":
+        o = folder / f"fifo_out_{rng.randrange(10**9)}"
+        os.mkfifo(o)
+    elif kind.endswith("symlink"):
+        o = folder / f"link_{rng.randrange(10**9)}"
+        o.symlink_to(folder / "run" if kind == "symlink" else folder / "nowhere" / "deep")
+    else:
+        o = folder / ("n" * (os.pathconf(folder, "PC_NAME_MAX") + 1))
+    command = rng.choice((["mca", "--scenario", "braking"], ["tune", str(repo / "params" /
+                                                                         "abstraction.yaml")],
+                          ["ik", str(poses_file)], ["diagram"]))
+    yield f"destination: {kind}", [*command, "--out", str(o), "--force"], o
     o = out()
     yield "zip member beyond the bound", ["mca", str(zip_bomb), "--format",
                                           rng.choice(("phyphox", "sensor-logger")),
@@ -331,7 +347,7 @@ def _zip_bomb(folder: pathlib.Path) -> pathlib.Path:
     return path
 
 
-TARGETS = 14 + 10
+TARGETS = 14 + 11
 
 
 def run_one(argv: list[str]) -> tuple[int | None, str]:
@@ -350,8 +366,10 @@ def run_one(argv: list[str]) -> tuple[int | None, str]:
 
 def _snapshot(path: pathlib.Path):
     """What is at path: None, a file's bytes, or a folder's names and bytes."""
-    if not path.exists():
+    if not os.path.lexists(path):
         return None
+    if path.is_symlink() or not (path.is_file() or path.is_dir()):
+        return ("special", os.lstat(path).st_mode)
     if path.is_file():
         return path.read_bytes()
     return sorted((p.name, p.read_bytes() if p.is_file() else None) for p in path.iterdir())

@@ -346,7 +346,7 @@ def test_a_measured_sample_outside_the_ground_truth_names_its_physical_line(tmp_
 @pytest.mark.parametrize("case, expect", [
     ("24h-in-52-bytes", "at most 14400 s (4 h)"),
     ("rate-1e7", "field 'sample_rate_hz': must lie in [10, 2000] Hz"),
-    ("tail-1e9", "field 'tail_s': must lie in [0, 3600] s"),
+    ("tail-1e9", "field 'tail_s': must lie in [0, 300] s"),
     ("trajectory-1e7-s", "at most 14400 s (4 h) can be evaluated"),
 ])
 def test_resource_bombs_are_refused_naming_the_limit(tmp_path, capsys, case, expect):

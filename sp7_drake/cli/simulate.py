@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import math
 import pathlib
@@ -103,16 +104,37 @@ MAX_DIAGRAM_DEPTH = 100
 run, the twin, the MCA, its channels)."""
 
 
+MAX_LOGGED_ROWS = 2_000_000
+"""Most rows the twin's logs may hold (duration x log_rate_hz; a logged row takes about
+2 kB across the logs and tables, so this bounds them near 4 GB): 4 h at 125 Hz, 33 min at
+1 kHz."""
+
+
+def check_logged_rows(duration_s: float, log_rate_hz: float, pipeline) -> None:
+    """ArgumentError, before any work, when duration_s [s] logged at log_rate_hz [Hz] would
+    exceed MAX_LOGGED_ROWS."""
+    rows = duration_s * log_rate_hz
+    if rows > MAX_LOGGED_ROWS:
+        where = pipeline if pipeline is not None else "the built-in pipeline"
+        raise ArgumentError(f"{where}: field 'log_rate_hz': {log_rate_hz:g} Hz over "
+                            f"{duration_s:g} s is {rows:,.0f} logged rows; at most "
+                            f"{MAX_LOGGED_ROWS:,} (lower log_rate_hz or cut the run with "
+                            "--duration, --start/--end)")
+
+
 def check_file_destination(path: pathlib.Path, option: str, inputs=(),
                            force: bool | None = None) -> None:
     """Refuse, before any work, a file destination that is a folder or lies below a file,
     that is one of the command's inputs (whatever force says), or (force given and false)
     a file that exists."""
-    if path.is_dir():
-        raise ArgumentError(f"{option} {path}: is a folder, not a file")
+    from sp7_drake.outputs import check_destination
+
     for folder in path.resolve().parents:
         if folder.exists() and not folder.is_dir():
             raise ArgumentError(f"{option} {path}: {folder} exists and is not a folder")
+    check_destination(path, option)
+    if path.is_dir():
+        raise ArgumentError(f"{option} {path}: is a folder, not a file")
     for source in inputs:
         if source is not None and path.resolve() == pathlib.Path(source).resolve():
             raise ArgumentError(f"{option} {path}: is this command's input; write elsewhere")
@@ -179,6 +201,10 @@ def run(args) -> int:
     check_output_folder(args.out, "simulate", args.force)
     if args.html is not None:
         check_file_destination(args.html, "--html")
+        html, out = args.html.resolve(), args.out.resolve()
+        if html == out or out in html.parents or html in out.parents:
+            raise ArgumentError(f"--html {args.html} and --out {args.out}: the replay file "
+                                "must lie outside the output folder (and not contain it)")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise ArgumentError(f"--duration must be a positive number of seconds, got "
                             f"{args.duration}")
@@ -220,6 +246,8 @@ def run(args) -> int:
         return run_mca_job(mca, motion, tail, duration, args.out, {"pipeline": "mca"},
                            owner="simulate", perception=perception, meshcat=meshcat,
                            tuner=tuner, cueing=cueing)
+    check_logged_rows(duration if duration is not None else available, config.log_rate_hz,
+                      pipeline_path)
     demand = checked_drive_demand(parts)
     print(demand.line(), file=sys.stderr)
     values = np.vstack([motion.values, rest_motion(int(round(tail * fs)))])
@@ -244,7 +272,11 @@ def run(args) -> int:
     live["cueing"] = config.cueing
     if run_.mpc is not None:
         live["mpc"] = run_.mpc
-    with staged_output(args.out, "simulate") as stage:
+    # Every destination is staged before any is moved into place: the replay file is
+    # written (and moved) inside the output folder's staging, so a failure leaves neither.
+    with staged_output(args.out, "simulate") as stage, contextlib.ExitStack() as html:
+        if args.html is not None:
+            html.enter_context(staged_file(args.html)).write_text(meshcat.StaticHtml())
         summary = write_twin_report(
             stage, mca, parts.actuators, run_, motion.source,
             {"pipeline": "full", "input_gaps": gap_summary(motion),
@@ -263,8 +295,6 @@ def run(args) -> int:
              "; limits EXCEEDED: " + ", ".join(k.replace("_", " ") for k, ok in
                                                 summary["verdicts"].items() if not ok)))
     if args.html is not None:
-        with staged_file(args.html) as stage:
-            stage.write_text(meshcat.StaticHtml())
         print(f"wrote the replay {args.html} (open it in a browser)")
     if args.meshcat and sys.stdin.isatty():
         input(f"the replay is at {meshcat_url(meshcat)} (use its animation controls); "

@@ -6,6 +6,7 @@ import argparse
 import hashlib
 import os
 import pathlib
+import shutil
 import sys
 import time
 
@@ -73,6 +74,10 @@ def _motion_values(spec, folder: pathlib.Path, args, fs: float) -> dict[str, np.
             values = make_scenario(name, fs).values
         else:
             path = folder / name
+            if folder.resolve() not in (folder / name).resolve().parents:
+                raise ArgumentError(f"{args.sweep}: motions: {name!r} lies outside the sweep "
+                                    "file's folder; motion files are given relative to it, "
+                                    "inside it")
             if not path.is_file():
                 raise ArgumentError(f"{args.sweep}: motions: {name!r} is neither a built-in "
                                     f"scenario ({', '.join(sorted(builtin))}) nor a file "
@@ -101,6 +106,31 @@ def build_cases(spec, base, motions: dict[str, np.ndarray]):
                       spec.duration_s, spec.tail_s)
         cases.append(Case(cid, settings, spec.run, motions[settings["motion"]], base))
     return cases
+
+
+def keep_only_cases(out: pathlib.Path, case_ids: set[str]) -> None:
+    """Clear out for this design: remove everything in it but the stored results of its
+    cases (cases/ID.json), which a rerun reuses; another design's cases, an earlier table and
+    figures, and (with --force) another command's files go."""
+    from sp7_drake.sweep.runner import case_path
+
+    if not out.is_dir():
+        return
+    keep = {case_path(out, cid).name for cid in case_ids}
+    for entry in out.iterdir():
+        if entry.name == "cases" and entry.is_dir() and not entry.is_symlink():
+            for case in entry.iterdir():
+                if case.name not in keep or not case.is_file() or case.is_symlink():
+                    _remove(case)
+        else:
+            _remove(entry)
+
+
+def _remove(path: pathlib.Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink()
 
 
 def run(args) -> int:
@@ -133,6 +163,7 @@ def run(args) -> int:
             client = connect(args.scheduler)
         except SchedulerError as e:
             raise ArgumentError(str(e)) from None
+    keep_only_cases(args.out, {c.case_id for c in cases})
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / OWNER_FILE).write_text("sweep\n")
     bar = progress_bar(sys.stderr)

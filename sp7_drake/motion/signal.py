@@ -42,8 +42,10 @@ def rest_motion(samples: int) -> np.ndarray:
 
 MAX_DURATION_S = 4 * 3600.0
 """Longest input resample() accepts [s]: 4 h, longer than any simulator session."""
-MAX_TAIL_S = 3600.0
-"""Longest rest a run may append after its input [s]."""
+MAX_TAIL_S = 300.0
+"""Longest rest a run may append after its input [s]: a washout settles within seconds, and
+rest adds work without information (a tail of 1 h after two samples used to take 85 s and
+0.9 GB)."""
 MAX_GAP_S = 10.0
 """Longest step between two samples a run interpolates across [s]: beyond it the input
 holds no information about the motion in between, and a ramp of minutes (or hours) would be

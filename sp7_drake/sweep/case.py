@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+import os
 import time
 import traceback
 
@@ -64,7 +65,8 @@ def case_params(base: ClassicalMcaParams, settings: dict) -> ClassicalMcaParams:
 
 
 def run_case(case: Case) -> dict:
-    """{"case_id", "settings", "status": "ok"|"failed", "figures" or "error", "wall_s"}:
+    """{"case_id", "settings", "status": "ok"|"failed", "figures" or "error", "wall_s",
+    "worker_pid" (the process that ran it)}:
     never raises for a failing case (its error is the result)."""
     start = time.perf_counter()
     try:
@@ -74,7 +76,7 @@ def run_case(case: Case) -> dict:
         out = {"status": "failed", "error": f"{type(e).__name__}: {e}",
                "traceback": traceback.format_exc(limit=4)}
     return {"case_id": case.case_id, "settings": case.settings, "run": case.run, **out,
-            "wall_s": time.perf_counter() - start}
+            "wall_s": time.perf_counter() - start, "worker_pid": os.getpid()}
 
 
 def _run(case: Case) -> dict:

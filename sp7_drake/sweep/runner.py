@@ -18,6 +18,14 @@ from collections.abc import Callable, Sequence
 from sp7_drake.outputs import json_safe, staged_file
 from sp7_drake.sweep.case import Case, run_case
 
+CASES_PER_WORKER = 50
+"""Cases a local worker process runs before a fresh one replaces it. The Diagrams a case
+builds are not all freed (pydrake's Python systems and their ports keep each other alive), so
+a process grows by about 0.9 MB per case; replacing workers keeps a sweep's memory bounded
+whatever its length (a --workers 1 sweep of at most this many cases runs in the process)."""
+IN_FLIGHT_PER_WORKER = 2
+"""Cases handed to the local pool ahead of the running ones, per worker (the rest wait as
+the design's lightweight Case objects)."""
 CONNECT_TIMEOUT_S = 10.0
 """How long to wait for a scheduler [s]."""
 
@@ -112,18 +120,30 @@ def _execute(cases: Sequence[Case], workers: int, client):
         finally:
             client.cancel(futures)
         return
-    if workers == 1:
+    if workers == 1 and len(cases) <= CASES_PER_WORKER:
         for case in cases:
             yield run_case(case)
         return
     with concurrent.futures.ProcessPoolExecutor(
-            max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        of = {pool.submit(run_case, case): case for case in cases}
+            max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+            max_tasks_per_child=CASES_PER_WORKER) as pool:
+        queue = iter(cases)
+        pending: dict = {}
         try:
-            for future in concurrent.futures.as_completed(of):
-                yield _result_of(future, of[future])
+            while True:
+                while len(pending) < IN_FLIGHT_PER_WORKER * workers:
+                    case = next(queue, None)
+                    if case is None:
+                        break
+                    pending[pool.submit(run_case, case)] = case
+                if not pending:
+                    return
+                done, _ = concurrent.futures.wait(
+                    pending, return_when=concurrent.futures.FIRST_COMPLETED)
+                for future in done:
+                    yield _result_of(future, pending.pop(future))
         finally:
-            for future in of:
+            for future in pending:
                 future.cancel()
 
 

@@ -23,6 +23,7 @@ import numpy as np
 from sp7_drake.config import Problem, is_finite_number
 from sp7_drake.mca.params import ClassicalMcaParams
 from sp7_drake.mechanism.plant import LOOP_MODELS
+from sp7_drake.motion.signal import MAX_TAIL_S
 from sp7_drake.tuning.abstraction import FACTORS
 from sp7_drake.mca.params import INPUT_AXES
 
@@ -164,8 +165,8 @@ def problems_of(spec: SweepSpec) -> list[Problem]:
         problems.append(Problem("motions", "needs at least one scenario name or motion file"))
     if not (is_finite_number(spec.duration_s) and 0.0 <= spec.duration_s <= 3600.0):
         problems.append(Problem("duration_s", "must lie in [0, 3600] s"))
-    if not (is_finite_number(spec.tail_s) and 0.0 <= spec.tail_s <= 600.0):
-        problems.append(Problem("tail_s", "must lie in [0, 600] s"))
+    if not (is_finite_number(spec.tail_s) and 0.0 <= spec.tail_s <= MAX_TAIL_S):
+        problems.append(Problem("tail_s", f"must lie in [0, {MAX_TAIL_S:g}] s"))
     names = [f.field for f in spec.factors]
     for i, factor in enumerate(spec.factors):
         problems += _field_problems(i, factor, spec)
