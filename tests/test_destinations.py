@@ -24,11 +24,19 @@ def _listing(folder: pathlib.Path) -> list[str]:
 
 
 def test_out_and_html_on_one_path_are_refused_before_any_work(tmp_path, capsys):
-    for html in ("o", "o/replay.html"):
+    for out, html in (("o", "o"), ("a/b", "a")):
         code, err = _sp7(capsys, "simulate", "--scenario", "braking", "--duration", "0.5",
-                         "--out", tmp_path / "o", "--html", tmp_path / html)
+                         "--out", tmp_path / out, "--html", tmp_path / html)
         assert code == 2 and "--html" in err
         assert _listing(tmp_path) == []
+
+
+def test_a_replay_file_inside_the_output_folder_is_written_with_it(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["simulate", "--scenario", "braking", "--duration", "0.5", "--out", str(out),
+                 "--html", str(out / "replay.html")]) == 0
+    assert (out / "replay.html").stat().st_size > 1000 and (out / "summary.json").is_file()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
 
 
 def test_a_replay_file_that_cannot_be_moved_in_leaves_no_output_folder(tmp_path, capsys,

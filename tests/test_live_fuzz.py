@@ -136,6 +136,18 @@ def _until_answered(ask, program: str, tries: int = 3000) -> None:
     raise TimeoutError(f"{program} did not answer within {tries * 0.1:g} s")
 
 
+def rejections_logged(events: list[dict]) -> int:
+    """The rejections events.csv accounts for: one per row logged one by one, and the count
+    of each row that sums up a second's others (beyond the per-second limit)."""
+    total = 0
+    for e in events:
+        if e["kind"] == "rejected":
+            words = e["detail"].split()
+            total += int(words[0]) if e["detail"].endswith("are)") and \
+                words[1:3] == ["more", "datagrams"] else 1
+    return total
+
+
 def kernel_drops(before: int | None) -> int:
     """Datagrams the kernel dropped since before (0 where it does not say)."""
     after = udp_receive_drops()
@@ -183,11 +195,14 @@ def test_the_controller_twin_survives_random_datagrams(tmp_path):
     # Every datagram counted, each either accepted or rejected with a logged reason (of the
     # probes sent while the server was starting, the answered one and perhaps some before).
     dropped = kernel_drops(drops_before)
-    assert 2 - dropped <= s["datagrams"] - sent["fuzz"] - sent["probe"] <= sent["startup"]
+    # (handled or, beyond the intake's budget, shed and counted)
+    received = s["datagrams"] + s["shed"]
+    assert 2 - dropped <= received - sent["fuzz"] - sent["probe"] <= sent["startup"]
     assert s["session"]["accepted"] + s["session"]["rejected"] == s["datagrams"]
     events = csv_rows(out / "events.csv")
     rejected = [e for e in events if e["kind"] == "rejected"]
-    assert len(rejected) == s["session"]["rejected"] and all(e["detail"] for e in rejected)
+    assert rejections_logged(events) == s["session"]["rejected"]
+    assert all(e["detail"] for e in rejected)
     assert s["targets_executed"] > 1000
     assert s["true_pose_inside_box"]
     platform = np.loadtxt(out / "platform.csv", delimiter=",", skiprows=1)
@@ -273,18 +288,21 @@ def test_the_cueing_manager_survives_random_datagrams(tmp_path):
             code, err = stop(cue, signal_it=False)
             serve_controller()
     assert code == 0, err
+    intake = summary(out)["intake"]
     s = summary(out)["counts"]
     dropped = kernel_drops(drops_before)
-    assert counts["plugin"] - dropped <= s["plugin_datagrams"] <= counts["plugin"]
+    # handled or, beyond the intake's budget, shed and counted
+    plugin = s["plugin_datagrams"] + intake["plugin"]["shed"]
+    assert counts["plugin"] - dropped <= plugin <= counts["plugin"]
     # the control words, the STATs, QUIT, and of the STATs sent while the manager was
     # starting, the answered one and perhaps some before
-    assert 1 - dropped <= s["control_words"] - counts["control"] - counts["stat"] - 1 <= \
-        counts["startup"]
+    words = s["control_words"] + intake["control"]["shed"]
+    assert 1 - dropped <= words - counts["control"] - counts["stat"] - 1 <= counts["startup"]
     resampled = summary(out)["resampler"]["accepted"]
     assert s["plugin_invalid"] + s["plugin_stale"] + s["plugin_ignored"] + resampled == \
         s["plugin_datagrams"]
     events = csv_rows(out / "events.csv")
-    assert sum(e["kind"] == "rejected" for e in events) == \
+    assert rejections_logged(events) == \
         s["plugin_invalid"] + s["control_invalid"] + s["controller_invalid"]
     assert resampled > 500 and s["sessions"] >= 5
     # It streamed targets between the fuzz (how many depends on how fast this machine runs

@@ -202,9 +202,9 @@ def run(args) -> int:
     if args.html is not None:
         check_file_destination(args.html, "--html")
         html, out = args.html.resolve(), args.out.resolve()
-        if html == out or out in html.parents or html in out.parents:
+        if html == out or html in out.parents:
             raise ArgumentError(f"--html {args.html} and --out {args.out}: the replay file "
-                                "must lie outside the output folder (and not contain it)")
+                                "cannot be the output folder or contain it")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise ArgumentError(f"--duration must be a positive number of seconds, got "
                             f"{args.duration}")
@@ -272,10 +272,16 @@ def run(args) -> int:
     live["cueing"] = config.cueing
     if run_.mpc is not None:
         live["mpc"] = run_.mpc
-    # Every destination is staged before any is moved into place: the replay file is
-    # written (and moved) inside the output folder's staging, so a failure leaves neither.
+    # Every destination is staged before any is moved into place: a replay file inside the
+    # output folder is written into its staging; one elsewhere is staged beside it and moved
+    # in just before the folder, so a failure before that leaves neither.
+    inside = args.html is not None and args.out.resolve() in args.html.resolve().parents
     with staged_output(args.out, "simulate") as stage, contextlib.ExitStack() as html:
-        if args.html is not None:
+        if inside:
+            replay = stage / args.html.resolve().relative_to(args.out.resolve())
+            replay.parent.mkdir(parents=True, exist_ok=True)
+            replay.write_text(meshcat.StaticHtml())
+        elif args.html is not None:
             html.enter_context(staged_file(args.html)).write_text(meshcat.StaticHtml())
         summary = write_twin_report(
             stage, mca, parts.actuators, run_, motion.source,

@@ -15,11 +15,14 @@ import dataclasses
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
 
+from sp7_drake.drives.joint_drives import drive_arrays
 from sp7_drake.live.follower import TargetFollower, follower_limits, goal_vector
 from sp7_drake.live.protocol import ZERO_POSE
 from sp7_drake.mca.params import box_bounds, envelope_si
 from sp7_drake.twin.builder import AddTwinViewers, MakeSp7Twin
+from sp7_drake.twin.peaks import MCA_PEAKS, RunPeaks
 from sp7_drake.twin.pipeline import PipelineParts
 from sp7_drake.twin.poses import task_poses_from_states
 from sp7_drake.twin.simulate import initial_state
@@ -87,6 +90,14 @@ class ControllerTwin:
         twin = builder.AddNamedSystem("sp7_twin", self.twin.diagram)
         builder.Connect(follower.GetOutputPort("platform_target"),
                         twin.GetInputPort("platform_target"))
+        # The verdicts' peaks at every plant step (the MCA's tilt is not the controller's).
+        step_s = min(parts.plant_options.time_step_s, drive_arrays(parts.actuators).dt)
+        self._peaks = builder.AddNamedSystem("run_peaks", RunPeaks(
+            commanded, self.twin.plant, step_s, start_pose=ZERO_POSE))
+        for name in ("platform_reference", "actuation", "joint_state", "plant_state"):
+            builder.Connect(twin.GetOutputPort(name), self._peaks.GetInputPort(name))
+        no_tilt = builder.AddSystem(ConstantVectorSource(np.zeros(2)))
+        builder.Connect(no_tilt.get_output_port(), self._peaks.GetInputPort("tilt"))
         self.visualizer = None
         if meshcat is not None:
             self.visualizer = AddTwinViewers(builder, twin, self.twin, meshcat,
@@ -125,6 +136,14 @@ class ControllerTwin:
 
     def advance_to(self, t: float) -> None:
         self.simulator.AdvanceTo(t)
+
+    def true_pose_range(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lowest (6), highest (6)) task pose of the plant at any of its steps so far [m,
+        rad]."""
+        peaks = self._peaks.get_output_port().Eval(
+            self._peaks.GetMyContextFromRoot(self.context))
+        plant = peaks[MCA_PEAKS:]
+        return plant[14:20].copy(), plant[20:26].copy()
 
     def time(self) -> float:
         return self.context.get_time()

@@ -36,7 +36,8 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from sp7_drake.live.follower import EnvelopeFollower, follower_limits
-from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
+from sp7_drake.live.intake import DatagramIntake, IntakeLimits
+from sp7_drake.live.logs import CsvStream, PerSecondLimit, endpoint_text, event_columns
 from sp7_drake.live.plugin import (DatagramError, decode_control, decode_plugin,
                                    propagate_attitude, sample_attitude, vehicle_motion)
 from sp7_drake.live.protocol import (Command, CommandReply, EeTargets, FrameError,
@@ -62,6 +63,20 @@ WASHED_OUT = np.array([1e-3] * 3 + [math.radians(0.1)] * 3)
 """Distance of the reference from neutral [m, rad] below which the washout is complete."""
 MAX_WASHOUT_S = 30.0
 """Longest a washout may run before RESET ends the session anyway [s]."""
+CONTROLLER_SILENCE_S = 1.0
+"""While connected, MOTION_DATA missing this long [s] after the session's stream began means
+the controller no longer serves this session (its watchdog ended it, or it restarted): the
+cue says so and connects again. The controller streams MOTION_DATA at 80 Hz; the lab's C#
+client gives up after 2 s. A controller that never streams is not judged by it."""
+REJECTIONS_LOGGED_PER_S = 20
+"""Rejected datagrams logged one by one per second in events.csv; the rest of a second's are
+counted in one line."""
+PLUGIN_INTAKE = IntakeLimits(budget_s=1.5e-3, total_s=2.5e-3)
+"""Per MCA tick (8 ms at 125 Hz): plugin datagrams handled for 1.5 ms, then shed (but for the
+plugin session's own source) up to 2.5 ms in all (sp7_drake.live.intake)."""
+LINK_INTAKE = IntakeLimits(budget_s=0.3e-3, total_s=0.6e-3)
+"""The same for the controller's socket (its own datagrams count as priority) and the control
+words' (every word does: the operator's); with the MPC's 4 ms a tick stays below 8 ms."""
 
 
 class Link(enum.Enum):
@@ -170,15 +185,41 @@ class CueManager:
                        "alive_sent": 0, "targets_sent": 0, "reset_sent": 0,
                        "disconnect_sent": 0, "sessions": 0, "washouts": 0,
                        "late_ticks": 0, "ticks": 0, "clamped_targets": 0}
+        self.counts.update({"controller_silences": 0, "refused_replies": 0})
         self.started_monotonic: float | None = None
         self._start = 0.0
+        self._plugin_source = None
+        self._last_motion_data: float | None = None   # this session's last MOTION_DATA
+        self._targets_since_motion_data = 0
+        self._rejections = PerSecondLimit(REJECTIONS_LOGGED_PER_S)
+        self.intakes = {
+            sock: DatagramIntake(lambda limit, s=sock: drain(s, limit), handler, priority,
+                                 self.clock, limits)
+            for sock, handler, priority, limits in (   # handlers looked up at each call
+                (self.plugin_sock, lambda data, source: self.plugin_datagram(data, source),
+                 lambda data, source: source == self._plugin_source, PLUGIN_INTAKE),
+                (self.control_sock, lambda data, source: self._control(data, source),
+                 lambda data, source: True, LINK_INTAKE),
+                (self.controller_sock,
+                 lambda data, source: self.controller_datagram(data, source),
+                 lambda data, source: source == self.options.controller, LINK_INTAKE))}
 
     # --- helpers ---------------------------------------------------------------------
     def now(self) -> float:
         return self.clock() - self._start
 
     def event(self, kind: str, detail: str, source=None) -> None:
-        self._events.row([self.now(), kind, detail, endpoint_text(source)])
+        now = self.now()
+        if kind == "rejected" and not self._rejections.allow(now):
+            return
+        self._unlogged_rejections()
+        self._events.row([now, kind, detail, endpoint_text(source)])
+
+    def _unlogged_rejections(self, finish: bool = False) -> None:
+        for second, count in self._rejections.take(finish):
+            self._events.row([float(second + 1), "rejected", f"{count} more datagrams "
+                              f"rejected in [{second}, {second + 1}) s, not logged one by one "
+                              f"(at most {REJECTIONS_LOGGED_PER_S} a second are)", ""])
 
     def _send_controller(self, command: Command, payload: bytes = b"", values=()) -> int:
         packet_id = self.packet_id
@@ -232,15 +273,25 @@ class CueManager:
             return
         if frame.command == Command.MOTION_DATA:
             self.counts["motion_data"] += 1
+            self._last_motion_data = self.now()
+            self._targets_since_motion_data = 0
             return
         if frame.command != Command.CMD_REPLY:
             return
         reply = CommandReply.from_payload(frame.payload)
+        if reply.code != ReplyCode.OK and not (self.link == Link.CONNECTING and
+                                               reply.orig_command == Command.CONNECT):
+            self.counts["refused_replies"] += 1
+            name = Command(reply.orig_command).name if reply.orig_command in \
+                Command._value2member_map_ else f"0x{reply.orig_command:04x}"
+            self.event("refused", f"the controller answered {name} with code {reply.code}",
+                       source)
         if self.link == Link.CONNECTING and reply.orig_command == Command.CONNECT and \
                 frame.packet_id == self.connect_id:
             if reply.code == ReplyCode.OK:
                 self.link = Link.CONNECTED
                 self.next_alive = self.now() + ALIVE_S
+                self._last_motion_data = None   # judged once this session's stream began
                 self.next_retry = math.inf
                 self.event("connected", f"CMD_REPLY to CONNECT {frame.packet_id}", source)
                 if not self.options.wait_for_control:
@@ -329,6 +380,7 @@ class CueManager:
         self.grace_left = self.options.grace_ticks
         self._ramp = EnvelopeFollower(self._limits, ZERO_POSE)
         self._previous_joints = None
+        self._plugin_source = source
         self.event("session", "START SESSION", source)
 
     def _end_session(self, why: str, reset: bool) -> None:
@@ -347,7 +399,26 @@ class CueManager:
         self._attitude = None
 
     # --- one tick --------------------------------------------------------------------
+    def _check_controller_stream(self, now: float) -> None:
+        """Connected, but no MOTION_DATA for CONTROLLER_SILENCE_S: the controller ended the
+        session (the targets sent since were refused). Say so, and connect again; the
+        controller took the platform home, so targets start from there again."""
+        if self.link != Link.CONNECTED or self._last_motion_data is None or \
+                now - self._last_motion_data <= CONTROLLER_SILENCE_S:
+            return
+        self.counts["controller_silences"] += 1
+        self.event("controller_silent", (
+            f"no MOTION_DATA for {now - self._last_motion_data:.2f} s while connected: the "
+            f"controller no longer serves this session ({self._targets_since_motion_data} "
+            "targets sent since its last MOTION_DATA went unanswered); connecting again"))
+        self.link = Link.IDLE
+        self.connect()
+        if self._ramp is not None:
+            self._ramp = EnvelopeFollower(self._limits, ZERO_POSE)
+            self._previous_joints = None
+
     def tick(self, now: float) -> None:
+        self._check_controller_stream(now)
         self._retry_connect(now)
         if self.link == Link.CONNECTED and now >= self.next_alive:
             self._send_controller(Command.ALIVE)
@@ -410,6 +481,7 @@ class CueManager:
             self._send_controller(Command.EE_TARGETS, EeTargets(tuple(wire), tuple(twist))
                                   .payload(), values=(*wire, *twist))
         self.counts["targets_sent"] += 1
+        self._targets_since_motion_data += 1
 
     # --- the loop --------------------------------------------------------------------
     def run(self, stop=lambda: False) -> dict:
@@ -419,8 +491,6 @@ class CueManager:
             self.connect()
         next_tick = 0.0
         sockets = [self.plugin_sock, self.control_sock, self.controller_sock]
-        handlers = {self.plugin_sock: self.plugin_datagram, self.control_sock: self._control,
-                    self.controller_sock: self.controller_datagram}
         try:
             while not stop() and not self.quit:
                 now = self.now()
@@ -429,9 +499,8 @@ class CueManager:
                 wait = next_tick - now
                 readable = select.select(sockets, [], [], max(wait, 0.0))[0] \
                     if wait > 0 else sockets
-                for sock in readable:
-                    for data, source in drain(sock):
-                        handlers[sock](data, source)
+                for sock in readable:   # each within its budget per tick
+                    self.intakes[sock].serve()
                 if self.quit:
                     for data, source in drain(self.plugin_sock):
                         self.plugin_datagram(data, source)
@@ -443,6 +512,8 @@ class CueManager:
                 if now > next_tick + self.dt:
                     self.counts["late_ticks"] += 1
                 self.tick(now)
+                for intake in self.intakes.values():
+                    intake.new_period()
                 next_tick += self.dt
                 if next_tick < now - 1.0:  # a long stall: do not replay a second of ticks
                     next_tick = now
@@ -460,6 +531,7 @@ class CueManager:
 
     def close(self) -> None:
         """Close the sockets and finish the logs (sent.csv, reference.csv, events.csv)."""
+        self._unlogged_rejections(finish=True)
         self._opened.close()
 
     def summary(self) -> dict:
@@ -472,6 +544,10 @@ class CueManager:
             "targets": "JOINT_TARGETS" if self.options.joint_targets else "EE_TARGETS",
             "plugin": self.options.plugin, "attitude": self.options.attitude,
             "counts": dict(self.counts),
+            "intake": {name: self.intakes[sock].summary() for name, sock in (
+                ("plugin", self.plugin_sock), ("control", self.control_sock),
+                ("controller", self.controller_sock))},
+            "rejections_not_logged": self._rejections.unlogged_total,
             "resampler": {name: self.resampler_totals.get(name, 0) + count
                           for name, count in self.resampler.counts.items()},
             "sent_rows": self._sent.rows,

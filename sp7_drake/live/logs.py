@@ -1,9 +1,12 @@
 """CSV files written as a live run goes (memory stays flat however long it runs): numbers
-with 17 significant digits like every other CSV of the project, text quoted by csv."""
+with 17 significant digits like every other CSV of the project, text quoted by csv; and a
+per-second limit on how many lines of a kind (rejections under a flood) are written one by
+one."""
 
 from __future__ import annotations
 
 import csv
+import math
 import pathlib
 
 
@@ -46,3 +49,38 @@ def event_columns():
 
 def endpoint_text(source) -> str:
     return f"{source[0]}:{source[1]}" if source else ""
+
+
+class PerSecondLimit:
+    """At most per_second allowed calls in each whole second of t; the others are counted
+    and, once their second has ended (or at finish), handed out as (second, count)."""
+
+    def __init__(self, per_second: int):
+        self._per_second = per_second
+        self._second = None
+        self._allowed = 0
+        self._unlogged = 0
+        self.unlogged_total = 0
+        self._pending: list[tuple[int, int]] = []
+
+    def allow(self, t: float) -> bool:
+        second = math.floor(t)
+        if second != self._second:
+            if self._unlogged:
+                self._pending.append((self._second, self._unlogged))
+            self._second, self._allowed, self._unlogged = second, 0, 0
+        if self._allowed < self._per_second:
+            self._allowed += 1
+            return True
+        self._unlogged += 1
+        self.unlogged_total += 1
+        return False
+
+    def take(self, finish: bool = False) -> list[tuple[int, int]]:
+        """The (second, count) of the seconds ended so far (with finish, the present one
+        too), each handed out once."""
+        if finish and self._unlogged:
+            self._pending.append((self._second, self._unlogged))
+            self._unlogged = 0
+        out, self._pending = self._pending, []
+        return out

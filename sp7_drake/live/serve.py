@@ -28,8 +28,9 @@ import numpy as np
 from sp7_drake.live.controller import TwinController
 from sp7_drake.live.controller_twin import TwinStatus
 from sp7_drake.live.deadline import DeadlineMonitor
-from sp7_drake.live.logs import CsvStream, endpoint_text, event_columns
-from sp7_drake.live.protocol import FrameError
+from sp7_drake.live.logs import CsvStream, PerSecondLimit, endpoint_text, event_columns
+from sp7_drake.live.intake import DatagramIntake, IntakeLimits
+from sp7_drake.live.protocol import FRAME_SIZE, Command, FrameError
 from sp7_drake.live.session import WATCHDOG_S, Event
 from sp7_drake.live.udp import bound_socket, drain, send
 from sp7_drake.mca.params import box_bounds
@@ -40,8 +41,13 @@ MOTION_PERIOD_S = 0.0125
 """MOTION_DATA period of the real controller [s] (80 Hz, docs/sp7_protocol.md section 6)."""
 WARM_UP_S = 0.2
 """Simulated time the twin runs at rest before it serves [s] (its clock starts there)."""
-DATAGRAMS_PER_PASS = 64
-"""Datagrams handled between two looks at the clock (the rest wait in the socket)."""
+INTAKE_LIMITS = IntakeLimits(budget_s=1.5e-3, total_s=2e-3)
+"""Per command period (4 ms): datagrams handled for 2 ms, then shed (but for CONNECTs and the
+client's) up to 2.5 ms in all (sp7_drake.live.intake); the twin's period takes 0.5 ms."""
+REJECTIONS_LOGGED_PER_S = 20
+"""Rejected datagrams logged one by one per second (events.csv, targets.csv); the others of
+that second are counted in one line."""
+_CONNECT = struct.pack("<H", Command.CONNECT)
 HEXAPOD_AXES = 5
 """The box verdict's axes: x, y, z, roll, pitch (the seat's yaw has no end stop)."""
 
@@ -92,13 +98,23 @@ class TwinServer:
             opened.callback(self._events.close)
             self._opened = opened.pop_all()
         self._events_logged = 0
+        self._rejections = PerSecondLimit(REJECTIONS_LOGGED_PER_S)
+        self._rejected_targets = PerSecondLimit(REJECTIONS_LOGGED_PER_S)   # targets.csv
         self.counts = {"datagrams": 0, "motion_data_sent": 0, "replies": 0}
+        self._start = 0.0
+        self.intake = DatagramIntake(lambda limit: drain(self.sock, limit),
+                                     lambda data, source: self.handle(
+                                         data, source, self.clock() - self._start),
+                                     self._is_priority, self.clock, INTAKE_LIMITS)
         self.deadline = DeadlineMonitor(warn or _warn_on_stderr)
-        self._max_beyond = np.full(6, -np.inf)
-        self._yaw_range = [math.inf, -math.inf]
         self.started_monotonic = None
 
     # --- datagrams -------------------------------------------------------------------
+    def _is_priority(self, data: bytes, source) -> bool:
+        """A CONNECT, or a datagram of the connected client: handled beyond the budget."""
+        return source == self.session.client or (
+            len(data) == FRAME_SIZE and data[8:10] == _CONNECT)
+
     def handle(self, data: bytes, source, now: float) -> None:
         self.counts["datagrams"] += 1
         handled = self.controller.handle(data, source, now)
@@ -107,15 +123,29 @@ class TwinServer:
             self.counts["replies"] += 1
         if handled.target is not None:
             record = handled.target
-            self._targets.row([now, record.packet_id, record.command, endpoint_text(source),
-                               record.outcome, *record.values, *[""] * (14 - len(record.values))])
+            if record.outcome != "rejected" or self._rejected_targets.allow(now):
+                self._targets.row([now, record.packet_id, record.command,
+                                   endpoint_text(source), record.outcome, *record.values,
+                                   *[""] * (14 - len(record.values))])
         self._flush_events()
 
-    def _flush_events(self) -> None:
+    def _flush_events(self, finish: bool = False) -> None:
         for event in self.session.events:
+            if event.kind == "rejected" and not self._rejections.allow(event.t):
+                continue
+            self._unlogged_rejections()
             self._events.row([event.t, event.kind, event.detail, endpoint_text(event.source)])
-        self._events_logged += len(self.session.events)
+            self._events_logged += 1
         self.session.events.clear()
+        self._unlogged_rejections(finish)
+
+    def _unlogged_rejections(self, finish: bool = False) -> None:
+        """One line per past second for its rejections that were counted, not logged."""
+        for second, count in self._rejections.take(finish):
+            self._events.row([float(second + 1), "rejected", f"{count} more datagrams "
+                              f"rejected in [{second}, {second + 1}) s, not logged one by one "
+                              f"(at most {REJECTIONS_LOGGED_PER_S} a second are)", ""])
+            self._events_logged += 1
 
     # --- the loop --------------------------------------------------------------------
     def motion_data(self, status: TwinStatus, now_ms: int) -> bytes:
@@ -125,11 +155,6 @@ class TwinServer:
         self._platform.row([status.t, *status.platform_pose])
         self._joints.row([status.t, *status.joint_positions, *status.joint_velocities,
                           *status.joint_references, *status.actuation, status.ik_status])
-        lower, upper = self._box
-        self._max_beyond = np.maximum(self._max_beyond, np.maximum(
-            status.platform_pose - upper, lower - status.platform_pose))
-        yaw = float(status.platform_pose[5])
-        self._yaw_range = [min(self._yaw_range[0], yaw), max(self._yaw_range[1], yaw)]
 
     def run(self, stop=lambda: False) -> dict:
         """Serve until stop() is true or the duration is over; returns the summary."""
@@ -144,7 +169,7 @@ class TwinServer:
         self.motion_data(self.twin.status(), 0)
         gc.freeze()
         start = self.clock() - self.twin.time()   # simulated time = time since start
-        self.started_monotonic = start
+        self.started_monotonic = self._start = start
         next_sim = self.twin.time() + period
         next_motion, next_log = next_sim, next_sim
         wall_start = time.perf_counter()
@@ -157,9 +182,8 @@ class TwinServer:
                 wait = next_sim - now
                 if wait > 0:
                     select.select([self.sock], [], [], wait)
-                # A bounded share per pass, so a flood cannot starve the twin.
-                for data, source in drain(self.sock, DATAGRAMS_PER_PASS):
-                    self.handle(data, source, self.clock() - start)
+                # Within the period's budget, so a flood cannot starve the twin.
+                self.intake.serve()
                 now = self.clock() - start
                 self.controller.tick(now)
                 self._flush_events()
@@ -190,9 +214,11 @@ class TwinServer:
                             self.counts["motion_data_sent"] += 1
                     next_motion = max(next_motion + MOTION_PERIOD_S, done)
                 next_sim += period
+                self.intake.new_period()
         finally:
             wall = time.perf_counter() - wall_start
             self.deadline.finish(self.twin.time())
+            self._flush_events(finish=True)
             self.close()
         return self.summary(wall)
 
@@ -202,7 +228,9 @@ class TwinServer:
 
     def summary(self, wall_s: float) -> dict:
         simulated = self.twin.time()
-        beyond = self._max_beyond
+        lowest, highest = self.twin.true_pose_range()   # at every plant step
+        lower, upper = self._box
+        beyond = np.maximum(highest - upper, lower - lowest)
         axes_scale = np.array([1e3] * 3 + [math.degrees(1.0)] * 3)
         return json_safe({
             "bind": f"{self.options.bind[0]}:{self.options.bind[1]}",
@@ -214,6 +242,10 @@ class TwinServer:
             "scheduling": self.options.scheduling,
             "deadline": self.deadline.summary(),
             "datagrams": self.counts["datagrams"],
+            "shed": self.intake.shed,
+            "intake": self.intake.summary(),
+            "rejections_not_logged": self._rejections.unlogged_total,
+            "rejected_targets_not_logged": self._rejected_targets.unlogged_total,
             "session": dict(self.session.counts),
             "targets_executed": self.controller.targets_executed,
             "targets_logged": self._targets.rows,
@@ -224,7 +256,8 @@ class TwinServer:
             "true_pose_beyond_box_mm_deg": dict(zip(POSE_AXES[:HEXAPOD_AXES],
                                                     (beyond * axes_scale)[:HEXAPOD_AXES].tolist())),
             "true_pose_inside_box": bool(np.all(beyond[:HEXAPOD_AXES] <= 0.0)),
-            "seat_yaw_range_deg": [math.degrees(y) for y in self._yaw_range],
+            "seat_yaw_range_deg": [math.degrees(lowest[5]), math.degrees(highest[5])],
+            "verdicts_from": "every plant step (the true pose), not the logs",
         })
 
 

@@ -60,12 +60,14 @@ class RunPeaks(LeafSystem):
     7..13), plant_state (nx); output peaks (MCA_PEAKS + PLANT_PEAKS, named_peaks names
     them): the MCA's, read half a sample after each MCA update (params.dt), and the plant's,
     read at every step of step_s and, on the output, at the present state too (so that the
-    run's last state counts)."""
+    run's last state counts). The pose ranges start at start_pose (6; default the MCA's
+    neutral pose), where the run starts."""
 
-    def __init__(self, params: ClassicalMcaParams, plant, step_s: float):
+    def __init__(self, params: ClassicalMcaParams, plant, step_s: float, start_pose=None):
         super().__init__()
         self._dt = params.dt
-        neutral = np.array(neutral_pose(params))
+        neutral = np.array(neutral_pose(params) if start_pose is None else start_pose,
+                           dtype=float)
         platform = plant.GetBodyByName("platform")
         self._q0 = platform.floating_positions_start()
         self._seat = plant.GetJointByName("seat_yaw").position_start()
