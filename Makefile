@@ -23,7 +23,7 @@ demo: $(STAMP)
 	$(BIN)/sp7 simulate --scenario tunnel_pitch --out outputs/demo --html outputs/demo/replay.html
 
 test: $(STAMP)
-	@echo "== test: the whole suite on every core (pytest-xdist; ~8 min on 2 cores)"
+	@echo "== test: the whole suite on every core (pytest-xdist; ~7 min on 2 cores)"
 	$(BIN)/python -m pytest -p no:cacheprovider -n auto --dist worksteal
 
 bench: $(STAMP)

@@ -10,6 +10,7 @@ the same run; the ratio pool / cluster says what the distributed engine costs.
 import argparse
 import os
 import platform
+import socket
 import subprocess
 import sys
 import tempfile
@@ -63,7 +64,7 @@ def main() -> None:
         pool = timed("local pool, 2 processes", batch, tmp / "pool",
                      "starting the processes included", workers=2)
         dask = str(pathlib.Path(sys.executable).parent / "dask")
-        port = 8786 + os.getpid() % 1000
+        port = _free_tcp_port()
         scheduler = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port",
                                       str(port), "--no-dashboard"], stdout=subprocess.DEVNULL,
                                      stderr=subprocess.DEVNULL)
@@ -86,6 +87,13 @@ def main() -> None:
                     p.terminate()
                     p.wait(timeout=30)
     print(f"pool / cluster throughput = {pool / cluster:.2f}; one case alone {alone['wall_s']:.2f} s")
+
+
+def _free_tcp_port() -> int:
+    """A TCP port on loopback that the system has just given out as free."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 if __name__ == "__main__":
