@@ -7,11 +7,13 @@ Wall-clock figures (CONNECT within 100 ms after 20,000 frames, late steps) depen
 machine and are measured by benchmarks/bench_flood.py; the budget itself is tested on an
 injected clock (tests/test_intake.py). Here the bounds are the ones no load excuses."""
 
+import collections
 import threading
 import time
 
 from live_processes import (LOOPBACK, control, csv_rows, free_ports, sp7_process, stop,
                             summary, wait_for_controller, wait_for_motion_data)
+from test_live_fuzz import rejections_logged
 from sp7_drake.live.probes import burst, connect_latency, flood
 
 
@@ -41,9 +43,14 @@ def test_serve_twin_sheds_a_flood_and_still_answers_connect(tmp_path):
     # load (the flooder takes a core): bench_flood.py measures it; the probes above show it
     # kept serving.
     assert s["deadline"]["steps"] > 0
-    # Rejections are logged at most 20 a second one by one, the rest summed up per second.
-    rejected = [e for e in csv_rows(out / "events.csv") if e["kind"] == "rejected"]
-    assert len(rejected) < 0.01 * s["session"]["rejected"]
+    # Rejections are logged at most 20 a second one by one, the rest summed up per second,
+    # and every one is accounted for.
+    events = csv_rows(out / "events.csv")
+    one_by_one = collections.Counter(
+        int(float(e["t"])) for e in events if e["kind"] == "rejected" and
+        not e["detail"].endswith("are)"))
+    assert one_by_one and max(one_by_one.values()) <= 20
+    assert rejections_logged(events) == s["session"]["rejected"]
 
 
 def test_a_flood_of_the_plugin_port_does_not_cost_the_cue_its_session(tmp_path):
