@@ -36,7 +36,6 @@ KINDS = {"unknown": UNKNOWN_COMMAND,
          "short": b"\0" * 20}
 """Flood frames: the right size and magic with an unknown command; EE_TARGETS from a source
 that is not the connected client; a datagram of the wrong size."""
-JUNK = KINDS["unknown"]
 
 
 def _sp7(*args):
@@ -56,7 +55,7 @@ def _stop(process) -> str:
     return err
 
 
-def serve_twin_figures(bursts, flood_s: float, folder: pathlib.Path) -> dict:
+def serve_twin_figures(bursts, flood_s: float, folder: pathlib.Path, junk: bytes) -> dict:
     (port,) = free_ports(1)
     out = folder / "serve"
     server = _sp7("serve-twin", "--bind", f"{LOOPBACK}:{port}", "--out", out)
@@ -64,12 +63,12 @@ def serve_twin_figures(bursts, flood_s: float, folder: pathlib.Path) -> dict:
     try:
         wait_for_controller(port)
         for count in bursts:
-            rate = burst(port, count, JUNK)
+            rate = burst(port, count, junk)
             figures["bursts"][count] = {"rate_per_s": rate,
                                         "connect_after_s": connect_latency(port)}
             time.sleep(0.3)
         stop, rates, worst = threading.Event(), [], 0.0
-        thread = threading.Thread(target=flood, args=(port, flood_s, stop, rates, JUNK))
+        thread = threading.Thread(target=flood, args=(port, flood_s, stop, rates, junk))
         thread.start()
         probes = 0
         while thread.is_alive():
@@ -136,11 +135,10 @@ def main(argv=None) -> int:
     parser.add_argument("--kind", choices=sorted(KINDS), default="unknown",
                         help="what the flood sends (default: frames with an unknown command)")
     args = parser.parse_args(argv)
-    global JUNK
-    JUNK = KINDS[args.kind]
     print(f"machine: {platform.node()} ({os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory() as tmp:
-        figures = serve_twin_figures(args.bursts, args.flood_seconds, pathlib.Path(tmp))
+        figures = serve_twin_figures(args.bursts, args.flood_seconds, pathlib.Path(tmp),
+                                     KINDS[args.kind])
     for count, b in figures["bursts"].items():
         print(f"serve-twin: burst of {count} frames at {b['rate_per_s']:,.0f}/s: CONNECT "
               f"answered {1e3 * b['connect_after_s']:.1f} ms after it")

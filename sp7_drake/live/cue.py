@@ -216,10 +216,8 @@ class CueManager:
         self._events.row([now, kind, detail, endpoint_text(source)])
 
     def _unlogged_rejections(self, finish: bool = False) -> None:
-        for second, count in self._rejections.take(finish):
-            self._events.row([float(second + 1), "rejected", f"{count} more datagrams "
-                              f"rejected in [{second}, {second + 1}) s, not logged one by one "
-                              f"(at most {REJECTIONS_LOGGED_PER_S} a second are)", ""])
+        for row in self._rejections.summary_rows(finish):
+            self._events.row(row)
 
     def _send_controller(self, command: Command, payload: bytes = b"", values=()) -> int:
         packet_id = self.packet_id

@@ -84,3 +84,11 @@ class PerSecondLimit:
             self._unlogged = 0
         out, self._pending = self._pending, []
         return out
+
+    def summary_rows(self, finish: bool = False) -> list[list]:
+        """events.csv rows (t, kind, detail, source) that sum up, per second ended so far (with
+        finish, the present one too), the rejections counted but not logged one by one."""
+        return [[float(second + 1), "rejected", f"{count} more datagrams rejected in "
+                 f"[{second}, {second + 1}) s, not logged one by one (at most "
+                 f"{self._per_second} a second are)", ""]
+                for second, count in self.take(finish)]

@@ -141,10 +141,8 @@ class TwinServer:
 
     def _unlogged_rejections(self, finish: bool = False) -> None:
         """One line per past second for its rejections that were counted, not logged."""
-        for second, count in self._rejections.take(finish):
-            self._events.row([float(second + 1), "rejected", f"{count} more datagrams "
-                              f"rejected in [{second}, {second + 1}) s, not logged one by one "
-                              f"(at most {REJECTIONS_LOGGED_PER_S} a second are)", ""])
+        for row in self._rejections.summary_rows(finish):
+            self._events.row(row)
             self._events_logged += 1
 
     # --- the loop --------------------------------------------------------------------
